@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(Mien VERSION 0.1.0 LANGUAGES CXX)
+
+# The ANTLR 4.7.2 tool's generated code compiles against the 4.9 runtime only as C++17
+# (C++20 breaks on its u8 literals), so the whole project stays on C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MIEN_BUILD_TESTS "Build the test suite" ON)
+option(MIEN_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(MIEN_BUILD_RUNTIME "Build runtime/ and the commands that need it (OFF: compiler only)" ON)
+set(MIEN_ARCH "portable" CACHE STRING "Instruction set: portable (default) or native (local benchmarks)")
+set(MIEN_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address,undefined")
+
+if(MIEN_ARCH STREQUAL "native")
+  add_compile_options(-march=native)
+elseif(NOT MIEN_ARCH STREQUAL "portable")
+  message(FATAL_ERROR "MIEN_ARCH must be 'portable' or 'native', not '${MIEN_ARCH}'")
+endif()
+if(MIEN_SANITIZE)
+  add_compile_options(-fsanitize=${MIEN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${MIEN_SANITIZE})
+endif()
+
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+
+# Where the tools find stdlib/ and the default face at run time, unless MIEN_STDLIB says otherwise.
+set(MIEN_SOURCE_STDLIB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/stdlib")
+set(MIEN_SHARED_DATA_DEFAULT "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
+
+set(MIEN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(grammar)
+add_subdirectory(compiler)
+add_subdirectory(dictionary)
+if(MIEN_BUILD_RUNTIME)
+  add_subdirectory(runtime)
+endif()
+add_subdirectory(tools)
+
+if(MIEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MIEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,87 @@
+#include "compiler/timeline/timeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace mien {
+
+const char* SideSuffix(Side side) {
+  switch (side) {
+    case Side::Left: return "L";
+    case Side::Right: return "R";
+    case Side::None: return "";
+  }
+  return "";
+}
+
+std::string Channel::Name() const {
+  std::string name = "AU" + std::to_string(au);
+  if (side != Side::None) name += std::string("_") + SideSuffix(side);
+  return name;
+}
+
+const Channel* Track::Find(int au, Side side) const {
+  for (const Channel& channel : channels) {
+    if (channel.au == au && channel.side == side) return &channel;
+  }
+  return nullptr;
+}
+
+int Timeline::frame_count() const {
+  if (!(fps > 0) || !(duration >= 0)) return 0;
+  return static_cast<int>(std::floor(duration * fps + 1e-9)) + 1;
+}
+
+double EvaluateChannel(const Channel& channel, double t) {
+  const std::vector<Key>& keys = channel.keys;
+  if (keys.empty() || t < keys.front().time || t > keys.back().time) return 0.0;
+  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Key& k) { return x < k.time; });
+  if (it == keys.end()) return keys.back().value;
+  if (it == keys.begin()) return keys.front().value;
+  const Key& k1 = *it;
+  const Key& k0 = *(it - 1);
+  double span = k1.time - k0.time;
+  if (span <= 0) return k1.value;
+  double u = (t - k0.time) / span;
+  double s = u * u * (3.0 - 2.0 * u);
+  return k0.value + (k1.value - k0.value) * s;
+}
+
+void SampleTimeline(Timeline& timeline) {
+  int frames = timeline.frame_count();
+  for (Track& track : timeline.tracks) {
+    for (Channel& channel : track.channels) {
+      channel.samples.resize(static_cast<size_t>(frames));
+      for (int i = 0; i < frames; ++i) {
+        channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps);
+      }
+    }
+  }
+}
+
+bool ParseChannelName(const std::string& name, int& au, Side& side) {
+  if (name.size() < 3 || name.compare(0, 2, "AU") != 0) return false;
+  size_t i = 2;
+  int value = 0;
+  size_t digits = 0;
+  while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])) && digits < 3) {
+    value = value * 10 + (name[i] - '0');
+    ++i;
+    ++digits;
+  }
+  if (digits == 0) return false;
+  if (i == name.size()) {
+    au = value;
+    side = Side::None;
+    return true;
+  }
+  if (i + 2 == name.size() && name[i] == '_' && (name[i + 1] == 'L' || name[i + 1] == 'R')) {
+    au = value;
+    side = name[i + 1] == 'L' ? Side::Left : Side::Right;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace mien

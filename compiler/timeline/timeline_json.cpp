@@ -1,0 +1,270 @@
+#include "compiler/timeline/timeline_json.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+namespace mien {
+namespace {
+
+using nlohmann::json;
+
+const char* SideJson(Side side) { return SideSuffix(side); }
+
+// Rounds to 6 decimals so files are stable across platforms and diff well.
+double Round6(double x) { return std::round(x * 1e6) / 1e6; }
+
+// Reads members strictly so a malformed document names the member at fault.
+class Reader {
+ public:
+  explicit Reader(std::string& error) : error_(error) {}
+
+  bool Number(const json& object, const char* key, double& out, const std::string& where) {
+    auto it = object.find(key);
+    if (it == object.end() || !it->is_number()) return Fail(fmt::format("{}: '{}' must be a number", where, key));
+    out = it->get<double>();
+    if (!std::isfinite(out)) return Fail(fmt::format("{}: '{}' is not finite", where, key));
+    return true;
+  }
+  bool Int(const json& object, const char* key, int& out, const std::string& where, int lo, int hi) {
+    auto it = object.find(key);
+    if (it == object.end() || !it->is_number_integer())
+      return Fail(fmt::format("{}: '{}' must be an integer", where, key));
+    long long v = it->get<long long>();
+    if (v < lo || v > hi) return Fail(fmt::format("{}: '{}' = {} is outside [{}, {}]", where, key, v, lo, hi));
+    out = static_cast<int>(v);
+    return true;
+  }
+  bool String(const json& object, const char* key, std::string& out, const std::string& where, bool required) {
+    auto it = object.find(key);
+    if (it == object.end()) return required ? Fail(fmt::format("{}: '{}' is missing", where, key)) : true;
+    if (!it->is_string()) return Fail(fmt::format("{}: '{}' must be a string", where, key));
+    out = it->get<std::string>();
+    return true;
+  }
+  bool Fail(std::string message) {
+    error_ = std::move(message);
+    return false;
+  }
+
+ private:
+  std::string& error_;
+};
+
+bool ReadSide(Reader& reader, const json& object, Side& side, const std::string& where) {
+  std::string s;
+  if (!reader.String(object, "side", s, where, false)) return false;
+  if (s.empty()) side = Side::None;
+  else if (s == "L") side = Side::Left;
+  else if (s == "R") side = Side::Right;
+  else return reader.Fail(fmt::format("{}: 'side' must be \"L\", \"R\" or \"\"", where));
+  return true;
+}
+
+}  // namespace
+
+std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
+  json doc;
+  doc["format"] = "mien-timeline";
+  doc["version"] = Timeline::kFormatVersion;
+  doc["source"] = timeline.source;
+  doc["fps"] = timeline.fps;
+  doc["duration"] = Round6(timeline.duration);
+  doc["frames"] = timeline.frame_count();
+  doc["easing"] = "smoothstep";
+  doc["blend"] = timeline.blend;
+  json tracks = json::array();
+  for (const Track& track : timeline.tracks) {
+    json t;
+    t["speaker"] = track.speaker;
+    json words = json::array();
+    for (const TimedWord& w : track.words) words.push_back({{"text", w.text}, {"start", Round6(w.start)}, {"end", Round6(w.end)}});
+    t["words"] = std::move(words);
+    json instances = json::array();
+    for (const InstanceRecord& r : track.instances) {
+      json aus = json::array();
+      for (const auto& a : r.aus) aus.push_back({{"au", a.au}, {"side", SideJson(a.side)}, {"intensity", Round6(a.intensity)}});
+      instances.push_back({{"expression", r.expression},
+                           {"emblem", r.emblem},
+                           {"start", Round6(r.start)},
+                           {"attackPeak", Round6(r.attack_peak)},
+                           {"relax", Round6(r.relax)},
+                           {"end", Round6(r.end)},
+                           {"intensity", Round6(r.intensity)},
+                           {"line", r.line},
+                           {"column", r.column},
+                           {"aus", std::move(aus)}});
+    }
+    t["instances"] = std::move(instances);
+    json channels = json::array();
+    for (const Channel& c : track.channels) {
+      json keys = json::array();
+      for (const Key& k : c.keys) keys.push_back({Round6(k.time), Round6(k.value)});
+      json ch = {{"name", c.Name()}, {"au", c.au}, {"side", SideJson(c.side)}, {"keys", std::move(keys)}};
+      if (with_samples) {
+        json samples = json::array();
+        for (double v : c.samples) samples.push_back(Round6(v));
+        ch["samples"] = std::move(samples);
+      }
+      channels.push_back(std::move(ch));
+    }
+    t["channels"] = std::move(channels);
+    tracks.push_back(std::move(t));
+  }
+  doc["tracks"] = std::move(tracks);
+  return doc.dump(1) + "\n";
+}
+
+bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& error) {
+  // Bound nesting: a timeline is at most 5 levels deep; deep input would only cost stack later.
+  constexpr int kMaxDepth = 16;
+  json doc;
+  try {
+    doc = json::parse(text, [&](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxDepth) throw std::out_of_range("nesting deeper than 16 levels");
+      return true;
+    });
+  } catch (const json::exception& e) {
+    error = fmt::format("not valid JSON: {}", e.what());
+    return false;
+  } catch (const std::out_of_range& e) {
+    error = fmt::format("not a timeline: {}", e.what());
+    return false;
+  }
+  Reader reader(error);
+  if (!doc.is_object()) return reader.Fail("the document must be a JSON object");
+  std::string format;
+  if (!reader.String(doc, "format", format, "timeline", true)) return false;
+  if (format != "mien-timeline") return reader.Fail(fmt::format("timeline: 'format' is \"{}\", not \"mien-timeline\"", format));
+  int version = 0;
+  if (!reader.Int(doc, "version", version, "timeline", 1, 1000)) return false;
+  if (version > Timeline::kFormatVersion)
+    return reader.Fail(fmt::format("timeline: version {} is newer than this mien reads ({})", version, Timeline::kFormatVersion));
+  timeline = Timeline{};
+  if (!reader.String(doc, "source", timeline.source, "timeline", false)) return false;
+  if (!reader.Number(doc, "fps", timeline.fps, "timeline")) return false;
+  if (!(timeline.fps > 0 && timeline.fps <= 1000)) return reader.Fail("timeline: 'fps' must be in (0, 1000]");
+  if (!reader.Number(doc, "duration", timeline.duration, "timeline")) return false;
+  if (!(timeline.duration >= 0 && timeline.duration <= 24 * 3600)) return reader.Fail("timeline: 'duration' must be in [0, 86400] seconds");
+  if (!reader.String(doc, "blend", timeline.blend, "timeline", false)) return false;
+  auto tracks = doc.find("tracks");
+  if (tracks == doc.end() || !tracks->is_array()) return reader.Fail("timeline: 'tracks' must be an array");
+  const int frames = timeline.frame_count();
+  for (size_t ti = 0; ti < tracks->size(); ++ti) {
+    const json& t = (*tracks)[ti];
+    std::string where = fmt::format("tracks[{}]", ti);
+    if (!t.is_object()) return reader.Fail(where + " must be an object");
+    Track track;
+    if (!reader.String(t, "speaker", track.speaker, where, false)) return false;
+    if (auto words = t.find("words"); words != t.end() && words->is_array()) {
+      for (size_t wi = 0; wi < words->size(); ++wi) {
+        const json& w = (*words)[wi];
+        std::string wwhere = fmt::format("{}.words[{}]", where, wi);
+        if (!w.is_object()) return reader.Fail(wwhere + " must be an object");
+        TimedWord word;
+        if (!reader.String(w, "text", word.text, wwhere, true) || !reader.Number(w, "start", word.start, wwhere) ||
+            !reader.Number(w, "end", word.end, wwhere))
+          return false;
+        track.words.push_back(std::move(word));
+      }
+    }
+    if (auto instances = t.find("instances"); instances != t.end() && instances->is_array()) {
+      for (size_t ii = 0; ii < instances->size(); ++ii) {
+        const json& r = (*instances)[ii];
+        std::string iwhere = fmt::format("{}.instances[{}]", where, ii);
+        if (!r.is_object()) return reader.Fail(iwhere + " must be an object");
+        InstanceRecord rec;
+        if (!reader.String(r, "expression", rec.expression, iwhere, true) ||
+            !reader.String(r, "emblem", rec.emblem, iwhere, false) || !reader.Number(r, "start", rec.start, iwhere) ||
+            !reader.Number(r, "attackPeak", rec.attack_peak, iwhere) || !reader.Number(r, "relax", rec.relax, iwhere) ||
+            !reader.Number(r, "end", rec.end, iwhere) || !reader.Number(r, "intensity", rec.intensity, iwhere))
+          return false;
+        if (r.contains("line") && !reader.Int(r, "line", rec.line, iwhere, 0, 1 << 30)) return false;
+        if (r.contains("column") && !reader.Int(r, "column", rec.column, iwhere, 0, 1 << 30)) return false;
+        if (auto aus = r.find("aus"); aus != r.end() && aus->is_array()) {
+          for (size_t ai = 0; ai < aus->size(); ++ai) {
+            const json& a = (*aus)[ai];
+            std::string awhere = fmt::format("{}.aus[{}]", iwhere, ai);
+            if (!a.is_object()) return reader.Fail(awhere + " must be an object");
+            InstanceRecord::AuActivation act;
+            if (!reader.Int(a, "au", act.au, awhere, 1, 99) || !ReadSide(reader, a, act.side, awhere) ||
+                !reader.Number(a, "intensity", act.intensity, awhere))
+              return false;
+            rec.aus.push_back(act);
+          }
+        }
+        track.instances.push_back(std::move(rec));
+      }
+    }
+    auto channels = t.find("channels");
+    if (channels == t.end() || !channels->is_array()) return reader.Fail(where + ": 'channels' must be an array");
+    for (size_t ci = 0; ci < channels->size(); ++ci) {
+      const json& c = (*channels)[ci];
+      std::string cwhere = fmt::format("{}.channels[{}]", where, ci);
+      if (!c.is_object()) return reader.Fail(cwhere + " must be an object");
+      Channel channel;
+      if (!reader.Int(c, "au", channel.au, cwhere, 1, 99) || !ReadSide(reader, c, channel.side, cwhere)) return false;
+      auto keys = c.find("keys");
+      if (keys == c.end() || !keys->is_array()) return reader.Fail(cwhere + ": 'keys' must be an array");
+      double last_time = -INFINITY;
+      for (size_t ki = 0; ki < keys->size(); ++ki) {
+        const json& k = (*keys)[ki];
+        if (!k.is_array() || k.size() != 2 || !k[0].is_number() || !k[1].is_number())
+          return reader.Fail(fmt::format("{}.keys[{}] must be [time, value]", cwhere, ki));
+        Key key{k[0].get<double>(), k[1].get<double>()};
+        if (!std::isfinite(key.time) || !std::isfinite(key.value) || key.value < 0 || key.value > 1)
+          return reader.Fail(fmt::format("{}.keys[{}]: value must be finite and in [0, 1]", cwhere, ki));
+        if (key.time < last_time) return reader.Fail(fmt::format("{}.keys[{}]: times must not decrease", cwhere, ki));
+        last_time = key.time;
+        channel.keys.push_back(key);
+      }
+      if (auto samples = c.find("samples"); samples != c.end()) {
+        if (!samples->is_array() || static_cast<int>(samples->size()) != frames)
+          return reader.Fail(fmt::format("{}: 'samples' must be an array of {} numbers (duration x fps + 1)", cwhere, frames));
+        channel.samples.reserve(samples->size());
+        for (size_t si = 0; si < samples->size(); ++si) {
+          const json& s = (*samples)[si];
+          double v = s.is_number() ? s.get<double>() : NAN;
+          if (!std::isfinite(v) || v < 0 || v > 1)
+            return reader.Fail(fmt::format("{}.samples[{}] must be a number in [0, 1]", cwhere, si));
+          channel.samples.push_back(v);
+        }
+      } else {
+        channel.samples.resize(static_cast<size_t>(frames));
+        for (int i = 0; i < frames; ++i) channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps);
+      }
+      track.channels.push_back(std::move(channel));
+    }
+    timeline.tracks.push_back(std::move(track));
+  }
+  return true;
+}
+
+std::string TimelineToCsv(const Timeline& timeline) {
+  std::string out = "time";
+  const bool prefix = timeline.tracks.size() > 1;
+  for (const Track& track : timeline.tracks) {
+    for (const Channel& c : track.channels) {
+      out += ',';
+      if (prefix) out += track.speaker + ".";
+      out += c.Name();
+    }
+  }
+  out += '\n';
+  const int frames = timeline.frame_count();
+  for (int i = 0; i < frames; ++i) {
+    out += fmt::format("{:.6f}", i / timeline.fps);
+    for (const Track& track : timeline.tracks) {
+      for (const Channel& c : track.channels) {
+        double v = static_cast<size_t>(i) < c.samples.size() ? c.samples[static_cast<size_t>(i)] : 0.0;
+        out += fmt::format(",{:.6f}", v);
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace mien

@@ -1,0 +1,1 @@
+# mien_dictionary: the nonverbal dictionary (see dictionary.h).

@@ -1,0 +1,26 @@
+# Generates the ANTLR4 lexer and parser into the build tree at build time.
+# Debian's antlr4_generate() helper runs `java -jar` on a jar that does not start that way, so we
+# call /usr/bin/antlr4 ourselves; -Werror turns grammar warnings into build failures.
+find_program(MIEN_ANTLR4 antlr4 PATHS /usr/bin REQUIRED)
+find_package(antlr4-runtime REQUIRED)
+
+set(MIEN_GRAMMAR_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(MIEN_GRAMMAR_SOURCES
+  ${MIEN_GRAMMAR_OUT}/MienLexer.cpp ${MIEN_GRAMMAR_OUT}/MienParser.cpp)
+set(MIEN_GRAMMAR_HEADERS
+  ${MIEN_GRAMMAR_OUT}/MienLexer.h ${MIEN_GRAMMAR_OUT}/MienParser.h)
+add_custom_command(
+  OUTPUT ${MIEN_GRAMMAR_SOURCES} ${MIEN_GRAMMAR_HEADERS}
+  COMMAND ${MIEN_ANTLR4} -Werror -Dlanguage=Cpp -no-listener -no-visitor -package mien::grammar
+          -o ${MIEN_GRAMMAR_OUT} -Xexact-output-dir
+          ${CMAKE_CURRENT_SOURCE_DIR}/MienLexer.g4 ${CMAKE_CURRENT_SOURCE_DIR}/MienParser.g4
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/MienLexer.g4 ${CMAKE_CURRENT_SOURCE_DIR}/MienParser.g4
+  COMMENT "Generating the Mien lexer and parser with ANTLR4"
+  VERBATIM)
+
+add_library(mien_grammar STATIC ${MIEN_GRAMMAR_SOURCES})
+target_include_directories(mien_grammar SYSTEM PUBLIC ${MIEN_GRAMMAR_OUT} ${ANTLR4_INCLUDE_DIR})
+target_link_libraries(mien_grammar PUBLIC antlr4_shared)
+# Generated code: silence its warnings; it must stay C++17 (C++20 breaks on its u8 literals).
+target_compile_options(mien_grammar PRIVATE -w)
+set_target_properties(mien_grammar PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,72 @@
+// The paper's parametric model of one Action Unit on one side (Wojdel & Rothkrantz 2000, sec. 3-4).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "compiler/timeline/timeline.h"  // mien::Side
+
+namespace mien::runtime {
+
+// Form (3): Psi(v) = [cos a cos b, sin b, sin a cos b] with [a b]^T = A v + c.
+struct DirectionField {
+  Eigen::Matrix<double, 2, 3> A = Eigen::Matrix<double, 2, 3>::Zero();
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+};
+
+// Form (5): phi(v) = eta exp(-(v - m)^T B (v - m) / 2), B = L L^T symmetric positive definite by
+// construction from the lower-triangular factor L (its diagonal kept positive via exp in fitting).
+struct Density {
+  double eta = 0;
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d B = Eigen::Matrix3d::Identity();
+};
+
+// Form (2) for large movements: a rotation by tau * max_angle about `axis` through `pivot`,
+// weighted per vertex by a smoothed step along `axis_of_falloff` (1 at `full_at`, 0 at `zero_at`).
+struct Rotation {
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // Unit rotation axis.
+  double max_angle_rad = 0;                         // Angle at tau = 1 (signed).
+  Eigen::Vector3d falloff_direction = -Eigen::Vector3d::UnitY();  // Unit; weight rises along it.
+  double full_at = 0;  // Projection onto falloff_direction where the weight reaches 1.
+  double zero_at = 0;  // Projection where the weight is 0.
+};
+
+enum class AuForm { Linear, Rotation };
+
+// Fit statistics stored with a fitted unit (all lengths in model units).
+struct FitStats {
+  std::string method;        // "two-step-nelder-mead", "levenberg-marquardt", "hand".
+  std::string points;        // How the measured points were chosen ("top300+random300", ...).
+  int point_count = 0;
+  double mean_error = 0;     // Mean |modelled - measured| displacement over the points.
+  int evaluations = 0;
+  double seconds = 0;
+};
+
+// One AU on one side: its form and parameters.
+struct AuUnit {
+  int au = 0;
+  Side side = Side::None;
+  AuForm form = AuForm::Linear;
+  DirectionField psi;   // Used when form == Linear.
+  Density phi;          // Used when form == Linear.
+  Rotation rotation;    // Used when form == Rotation.
+  FitStats fit;
+};
+
+// A person's (or the default face's) set of fitted units.
+struct AuModel {
+  static constexpr int kFormatVersion = 1;
+  std::string units = "cm";
+  double mm_per_unit = 10.0;
+  std::vector<AuUnit> units_list;
+
+  // The unit for (au, side); nullptr if absent.
+  const AuUnit* Find(int au, Side side) const;
+};
+
+}  // namespace mien::runtime

@@ -1,0 +1,8 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compiler/timing/CMakeLists.txt)
+  add_subdirectory(compiler/timing)
+endif()
+if(MIEN_BUILD_RUNTIME)
+  add_subdirectory(runtime)
+endif()

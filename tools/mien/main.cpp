@@ -1,0 +1,40 @@
+// The `mien` command: a thin dispatcher over one Command class per subcommand.
+#include <iostream>
+
+#include "tools/mien/command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Mien: scripted facial animation. Compile emblem scripts to AU timelines, lint them, "
+               "fit and render the parametric face model."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "mien 0.1.0");
+
+  struct Entry {
+    const char* name;
+    const char* help;
+    std::unique_ptr<mien::cli::Command> command;
+  };
+  Entry entries[] = {
+      {"compile", "Compile a script to an AU timeline (JSON or CSV)", mien::cli::MakeCompileCommand()},
+      {"lint", "Check scripts against the grammar of expressions", mien::cli::MakeLintCommand()},
+      {"dict", "List, show, search, check or export the nonverbal dictionary", mien::cli::MakeDictCommand()},
+      {"explain", "Explain a diagnostic code with an example", mien::cli::MakeExplainCommand()},
+      {"fit", "Fit the parametric AU model to a person's measured face shapes", mien::cli::MakeFitCommand()},
+      {"validate", "Score a fitted AU model against the real AU shapes", mien::cli::MakeValidateCommand()},
+      {"render", "Deform a face mesh by a timeline: OBJ sequence and PC2 point cache", mien::cli::MakeRenderCommand()},
+  };
+  mien::cli::Command* chosen = nullptr;
+  for (Entry& entry : entries) {
+    CLI::App* sub = app.add_subcommand(entry.name, entry.help);
+    entry.command->Setup(*sub);
+    mien::cli::Command* command = entry.command.get();
+    sub->callback([&chosen, command] { chosen = command; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? 0 : mien::cli::kExitUsage;
+  }
+  return chosen ? chosen->Run() : mien::cli::kExitUsage;
+}
