@@ -33,8 +33,10 @@ int Timeline::frame_count() const {
   return static_cast<int>(std::floor(duration * fps + 1e-9)) + 1;
 }
 
-double EvaluateChannel(const Channel& channel, double t) {
-  const std::vector<Key>& keys = channel.keys;
+const char* BlendName(Blend blend) { return blend == Blend::Max ? "max" : "sum"; }
+
+double EvaluateCurve(const Curve& curve, double t) {
+  const std::vector<Key>& keys = curve.keys;
   if (keys.empty() || t < keys.front().time || t > keys.back().time) return 0.0;
   auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Key& k) { return x < k.time; });
   if (it == keys.end()) return keys.back().value;
@@ -48,13 +50,22 @@ double EvaluateChannel(const Channel& channel, double t) {
   return k0.value + (k1.value - k0.value) * s;
 }
 
+double EvaluateChannel(const Channel& channel, double t, Blend blend) {
+  double value = 0.0;
+  for (const Curve& curve : channel.curves) {
+    double v = EvaluateCurve(curve, t);
+    value = blend == Blend::Max ? std::max(value, v) : value + v;
+  }
+  return std::min(value, 1.0);
+}
+
 void SampleTimeline(Timeline& timeline) {
   int frames = timeline.frame_count();
   for (Track& track : timeline.tracks) {
     for (Channel& channel : track.channels) {
       channel.samples.resize(static_cast<size_t>(frames));
       for (int i = 0; i < frames; ++i) {
-        channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps);
+        channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps, timeline.blend);
       }
     }
   }

@@ -20,12 +20,25 @@ struct Key {
   double value = 0;
 };
 
-// The curve of one AU on one side. Keys are sorted by time; between two keys the value follows
-// the smoothstep easing v0 + (v1 - v0) * u^2 (3 - 2u), u the normalised time; 0 outside the keys.
+// One instance's contribution to a channel. Keys are sorted by time; between two keys the value
+// follows the smoothstep easing v0 + (v1 - v0) * u^2 (3 - 2u), u the normalised time; 0 outside.
+struct Curve {
+  int instance = -1;  // Index into Track::instances.
+  std::vector<Key> keys;
+};
+
+// How a channel's curves combine where they overlap.
+enum class Blend {
+  Max,  // Per-AU maximum, as Greta merges face signals: never exceeds the strongest instance.
+  Sum,  // Saturating sum: min(1, sum of curves).
+};
+const char* BlendName(Blend blend);
+
+// The curves of one AU on one side.
 struct Channel {
   int au = 0;
   Side side = Side::None;
-  std::vector<Key> keys;
+  std::vector<Curve> curves;
   // Values sampled at the timeline's fps, frame i at time i / fps; size = Timeline::frame_count().
   std::vector<double> samples;
 
@@ -72,15 +85,17 @@ struct Timeline {
   std::string source;       // Script path as given to the compiler.
   double fps = 30;
   double duration = 0;      // Seconds; the end of the last word or instance.
-  std::string blend = "max";  // How overlapping instances combine per channel: "max" or "sum".
+  Blend blend = Blend::Max;
   std::vector<Track> tracks;
 
   // Number of samples per channel: floor(duration * fps) + 1.
   int frame_count() const;
 };
 
-// Value of a channel's curve at time t, by the easing documented on Channel.
-double EvaluateChannel(const Channel& channel, double t);
+// Value of one curve at time t, by the easing documented on Curve.
+double EvaluateCurve(const Curve& curve, double t);
+// Value of a channel at time t: its curves combined by `blend`.
+double EvaluateChannel(const Channel& channel, double t, Blend blend);
 
 // Fills every channel's samples at the timeline's fps.
 void SampleTimeline(Timeline& timeline);

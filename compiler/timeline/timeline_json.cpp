@@ -74,7 +74,7 @@ std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
   doc["duration"] = Round6(timeline.duration);
   doc["frames"] = timeline.frame_count();
   doc["easing"] = "smoothstep";
-  doc["blend"] = timeline.blend;
+  doc["blend"] = BlendName(timeline.blend);
   json tracks = json::array();
   for (const Track& track : timeline.tracks) {
     json t;
@@ -100,9 +100,13 @@ std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
     t["instances"] = std::move(instances);
     json channels = json::array();
     for (const Channel& c : track.channels) {
-      json keys = json::array();
-      for (const Key& k : c.keys) keys.push_back({Round6(k.time), Round6(k.value)});
-      json ch = {{"name", c.Name()}, {"au", c.au}, {"side", SideJson(c.side)}, {"keys", std::move(keys)}};
+      json curves = json::array();
+      for (const Curve& curve : c.curves) {
+        json keys = json::array();
+        for (const Key& k : curve.keys) keys.push_back({Round6(k.time), Round6(k.value)});
+        curves.push_back({{"instance", curve.instance}, {"keys", std::move(keys)}});
+      }
+      json ch = {{"name", c.Name()}, {"au", c.au}, {"side", SideJson(c.side)}, {"curves", std::move(curves)}};
       if (with_samples) {
         json samples = json::array();
         for (double v : c.samples) samples.push_back(Round6(v));
@@ -148,7 +152,10 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
   if (!(timeline.fps > 0 && timeline.fps <= 1000)) return reader.Fail("timeline: 'fps' must be in (0, 1000]");
   if (!reader.Number(doc, "duration", timeline.duration, "timeline")) return false;
   if (!(timeline.duration >= 0 && timeline.duration <= 24 * 3600)) return reader.Fail("timeline: 'duration' must be in [0, 86400] seconds");
-  if (!reader.String(doc, "blend", timeline.blend, "timeline", false)) return false;
+  std::string blend = "max";
+  if (!reader.String(doc, "blend", blend, "timeline", false)) return false;
+  if (blend != "max" && blend != "sum") return reader.Fail("timeline: 'blend' must be \"max\" or \"sum\"");
+  timeline.blend = blend == "max" ? Blend::Max : Blend::Sum;
   auto tracks = doc.find("tracks");
   if (tracks == doc.end() || !tracks->is_array()) return reader.Fail("timeline: 'tracks' must be an array");
   const int frames = timeline.frame_count();
@@ -206,19 +213,29 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
       if (!c.is_object()) return reader.Fail(cwhere + " must be an object");
       Channel channel;
       if (!reader.Int(c, "au", channel.au, cwhere, 1, 99) || !ReadSide(reader, c, channel.side, cwhere)) return false;
-      auto keys = c.find("keys");
-      if (keys == c.end() || !keys->is_array()) return reader.Fail(cwhere + ": 'keys' must be an array");
-      double last_time = -INFINITY;
-      for (size_t ki = 0; ki < keys->size(); ++ki) {
-        const json& k = (*keys)[ki];
-        if (!k.is_array() || k.size() != 2 || !k[0].is_number() || !k[1].is_number())
-          return reader.Fail(fmt::format("{}.keys[{}] must be [time, value]", cwhere, ki));
-        Key key{k[0].get<double>(), k[1].get<double>()};
-        if (!std::isfinite(key.time) || !std::isfinite(key.value) || key.value < 0 || key.value > 1)
-          return reader.Fail(fmt::format("{}.keys[{}]: value must be finite and in [0, 1]", cwhere, ki));
-        if (key.time < last_time) return reader.Fail(fmt::format("{}.keys[{}]: times must not decrease", cwhere, ki));
-        last_time = key.time;
-        channel.keys.push_back(key);
+      auto curves = c.find("curves");
+      if (curves == c.end() || !curves->is_array()) return reader.Fail(cwhere + ": 'curves' must be an array");
+      for (size_t vi = 0; vi < curves->size(); ++vi) {
+        const json& cv = (*curves)[vi];
+        std::string vwhere = fmt::format("{}.curves[{}]", cwhere, vi);
+        if (!cv.is_object()) return reader.Fail(vwhere + " must be an object");
+        Curve curve;
+        if (cv.contains("instance") && !reader.Int(cv, "instance", curve.instance, vwhere, -1, 1 << 30)) return false;
+        auto keys = cv.find("keys");
+        if (keys == cv.end() || !keys->is_array()) return reader.Fail(vwhere + ": 'keys' must be an array");
+        double last_time = -INFINITY;
+        for (size_t ki = 0; ki < keys->size(); ++ki) {
+          const json& k = (*keys)[ki];
+          if (!k.is_array() || k.size() != 2 || !k[0].is_number() || !k[1].is_number())
+            return reader.Fail(fmt::format("{}.keys[{}] must be [time, value]", vwhere, ki));
+          Key key{k[0].get<double>(), k[1].get<double>()};
+          if (!std::isfinite(key.time) || !std::isfinite(key.value) || key.value < 0 || key.value > 1)
+            return reader.Fail(fmt::format("{}.keys[{}]: value must be finite and in [0, 1]", vwhere, ki));
+          if (key.time < last_time) return reader.Fail(fmt::format("{}.keys[{}]: times must not decrease", vwhere, ki));
+          last_time = key.time;
+          curve.keys.push_back(key);
+        }
+        channel.curves.push_back(std::move(curve));
       }
       if (auto samples = c.find("samples"); samples != c.end()) {
         if (!samples->is_array() || static_cast<int>(samples->size()) != frames)
@@ -233,7 +250,8 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
         }
       } else {
         channel.samples.resize(static_cast<size_t>(frames));
-        for (int i = 0; i < frames; ++i) channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps);
+        for (int i = 0; i < frames; ++i)
+          channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps, timeline.blend);
       }
       track.channels.push_back(std::move(channel));
     }
