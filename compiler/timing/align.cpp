@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 
 #include "compiler/timing/timing_internal.h"
 
@@ -33,21 +34,35 @@ enum Move : uint8_t { None, Exact, Substitute, Delete, Insert, Merge2, Merge3, S
 
 struct Word {
   std::string norm;
+  int id = -1;           // Equal ids for equal non-empty normal forms; -1 when empty.
   uint32_t letters = 0;  // Bit set of a-z present, a cheap filter before the edit distance.
 };
 
-Word MakeWord(std::string_view text) {
-  Word w{NormaliseWord(text), 0};
+Word MakeWord(std::string_view text, std::unordered_map<std::string, int>& ids) {
+  Word w;
+  w.norm = NormaliseWord(text);
+  if (!w.norm.empty()) w.id = ids.emplace(w.norm, static_cast<int>(ids.size())).first->second;
   for (char c : w.norm)
     if (c >= 'a' && c <= 'z') w.letters |= 1u << (c - 'a');
   return w;
 }
 
-// Levenshtein distance if it is at most `limit`, else limit + 1 (banded, O(len * limit)).
+// Levenshtein distance if it is at most `limit`, else limit + 1. Runs per table cell, so short
+// words use stack rows.
 int BoundedDistance(const std::string& a, const std::string& b, int limit) {
   int n = static_cast<int>(a.size()), m = static_cast<int>(b.size());
   if (std::abs(n - m) > limit) return limit + 1;
-  std::vector<int> prev(m + 1), cur(m + 1);
+  constexpr int kStack = 48;
+  int prev_stack[kStack + 1], cur_stack[kStack + 1];
+  std::vector<int> prev_heap, cur_heap;
+  int* prev = prev_stack;
+  int* cur = cur_stack;
+  if (m > kStack) {
+    prev_heap.resize(m + 1);
+    cur_heap.resize(m + 1);
+    prev = prev_heap.data();
+    cur = cur_heap.data();
+  }
   for (int j = 0; j <= m; ++j) prev[j] = j;
   for (int i = 1; i <= n; ++i) {
     cur[0] = i;
@@ -119,8 +134,7 @@ std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std:
       if (i > 0 && j > 0) {
         const Word& a = s[s0 + i - 1];
         const Word& c = t[t0 + j - 1];
-        if (!a.norm.empty() && a.norm == c.norm) offer(row(i - 1)[j - 1] + kMatch, Exact);
-        else if (Similar(a, c)) offer(row(i - 1)[j - 1] + kSubstitute, Substitute);
+        if (a.id >= 0 && a.id == c.id) offer(row(i - 1)[j - 1] + kMatch, Exact);
         for (int k = 2; k <= kMaxParts; ++k) {
           if (j >= k && IsConcat(a.norm, t, t0 + j - k, k)) offer(row(i - 1)[j - k] + kMerge, k == 2 ? Merge2 : Merge3);
           if (i >= k && IsConcat(c.norm, s, s0 + i - k, k)) offer(row(i - k)[j - 1] + kMerge, k == 2 ? Split2 : Split3);
@@ -128,6 +142,10 @@ std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std:
       }
       if (i > 0) offer(row(i - 1)[j] + kDelete, Delete);
       if (j > 0) offer(cur[j - 1] + kInsert, Insert);
+      // The edit distance is the expensive test: only when a substitution would win.
+      if (i > 0 && j > 0 && row(i - 1)[j - 1] + kSubstitute < best && s[s0 + i - 1].id != t[t0 + j - 1].id &&
+          Similar(s[s0 + i - 1], t[t0 + j - 1]))
+        offer(row(i - 1)[j - 1] + kSubstitute, Substitute);
       cur[j] = best;
     }
   }
@@ -208,8 +226,9 @@ WordAlignment AlignWords(const std::vector<SpeechToken>& tokens, const std::vect
   std::vector<Word> s, t;
   s.reserve(n);
   t.reserve(timed.size());
-  for (const SpeechToken* token : script) s.push_back(MakeWord(token->text));
-  for (const TimedWord& w : timed) t.push_back(MakeWord(w.text));
+  std::unordered_map<std::string, int> ids;
+  for (const SpeechToken* token : script) s.push_back(MakeWord(token->text, ids));
+  for (const TimedWord& w : timed) t.push_back(MakeWord(w.text, ids));
 
   result.times.resize(n);
   std::vector<bool> anchored(n, false);

@@ -42,7 +42,7 @@ class Scanner {
 
  private:
   struct Frame {
-    bool object;
+    bool object = false;
     size_t index = 0;
     std::string key;
     bool expect_key = true;
@@ -124,7 +124,9 @@ class Scanner {
           *problem = {pos_, 1, "JSON nesting deeper than " + std::to_string(kMaxDepth) + " levels"};
           return false;
         }
-        stack_.push_back(Frame{c == '{'});
+        Frame frame;
+        frame.object = c == '{';
+        stack_.push_back(std::move(frame));
         value_next = c == '[';
         ++pos_;
         continue;
@@ -163,6 +165,14 @@ class JsonReader {
       });
     } catch (const json::parse_error& e) {
       return ctx_.Fail(e.byte > 0 ? e.byte - 1 : 0, 1, "JSON " + StripPrefix(e.what()));
+    } catch (const json::out_of_range& e) {
+      // "number overflow parsing '1e999'": no position is given, so find the literal.
+      std::string what = e.what();
+      size_t q = what.find('\'');
+      std::string literal = q == std::string::npos ? "" : what.substr(q + 1, what.rfind('\'') - q - 1);
+      size_t at = literal.empty() ? 0 : ctx_.text.find(literal);
+      if (at == std::string_view::npos) at = 0;
+      return ctx_.Fail(at, literal.size(), "JSON number '" + literal + "' is out of range (not a finite double)");
     } catch (const json::exception& e) {
       return ctx_.Fail(0, 0, std::string("JSON error: ") + e.what());
     } catch (const TooDeep&) {

@@ -103,7 +103,21 @@ int EnglishSyllables(const std::string& w) {
   return std::max(groups, 1);
 }
 
+// Number words and symbols' names, where the spelling heuristic is wrong ("nine-ty", not "ni-ne-ty").
+int KnownSyllables(const std::string& w) {
+  static const std::pair<const char*, int> kWords[] = {
+      {"zero", 2},    {"one", 1},      {"seven", 2},    {"eleven", 3},  {"twelve", 1},   {"thirteen", 2},
+      {"fourteen", 2}, {"fifteen", 2}, {"sixteen", 2},  {"seventeen", 3}, {"eighteen", 2}, {"nineteen", 2},
+      {"twenty", 2},  {"thirty", 2},   {"forty", 2},    {"fifty", 2},   {"sixty", 2},    {"seventy", 3},
+      {"eighty", 2},  {"ninety", 2},   {"hundred", 2},  {"thousand", 2}, {"million", 2},  {"billion", 2},
+      {"percent", 2}, {"dollars", 2},  {"euros", 2},    {"pounds", 1},  {"oh", 1},       {"point", 1}};
+  for (const auto& [word, count] : kWords)
+    if (w == word) return count;
+  return 0;
+}
+
 int LetterRunSyllables(const std::string& run) {
+  if (int known = KnownSyllables(run)) return known;
   bool ascii = std::all_of(run.begin(), run.end(), [](char c) { return (c >= 'a' && c <= 'z'); });
   if (ascii) return EnglishSyllables(run);
   int groups = 0, syllabic = 0;

@@ -35,9 +35,16 @@ Format Detect(std::string_view text, const std::string& path) {
   std::string_view second = nl == std::string_view::npos ? std::string_view() : s.substr(nl + 1, s.find('\n', nl + 1) - nl - 1);
   bool number = !timing::Trim(first).empty();
   for (char c : timing::Trim(first)) number = number && c >= '0' && c <= '9';
-  if (first.find("-->") != std::string_view::npos || (number && second.find("-->") != std::string_view::npos))
-    return Format::Srt;
   std::string ext = LowerExtension(path);
+  std::string_view timing_line = first.find("-->") != std::string_view::npos ? first
+                                 : number && second.find("-->") != std::string_view::npos ? second
+                                                                                          : std::string_view();
+  if (!timing_line.empty()) {
+    // Cues without a WEBVTT header: the extension tells WebVTT from SRT, else SRT's comma does.
+    if (ext == "vtt") return Format::WebVtt;
+    if (ext == "srt" || timing_line.find(',') != std::string_view::npos) return Format::Srt;
+    return Format::WebVtt;
+  }
   if (ext == "textgrid") return Format::TextGrid;
   if (ext == "json") return Format::Json;
   if (ext == "vtt") return Format::WebVtt;
