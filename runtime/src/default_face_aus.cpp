@@ -119,7 +119,7 @@ std::vector<AuUnit> BuildUnits() {
   AddSided(u, Linear(4, L, {1.8, 5.1, 10.3}, {1.0, 0.8, 1.6}, 0.6, {-0.45, -0.87, 0.15})); // Brow down, in.
   // Lids and cheeks.
   AddSided(u, Linear(5, L, {kEyeX, 4.25, 9.6}, {0.75, 0.35, 0.8}, 0.28, {0, 0.85, -0.53}));  // Upper lid up.
-  AddSided(u, Linear(6, L, {3.9, 1.7, 9.4}, {1.3, 1.0, 1.6}, 0.45, {0.1, 0.95, 0.28}));      // Cheek up.
+  AddSided(u, Linear(6, L, {3.8, 1.3, 9.6}, {1.3, 1.0, 1.6}, 0.5, {0.1, 0.95, 0.28}));      // Cheek up.
   AddSided(u, Linear(7, L, {kEyeX, 3.0, 9.6}, {0.8, 0.35, 0.8}, 0.22, {-0.15, 0.97, 0.2})); // Lower lid up.
   // Nose and upper lip.
   AddSided(u, Linear(9, L, {0.9, 2.0, 11.4}, {0.7, 1.0, 1.6}, 0.35, {0.1, 0.95, -0.3}));
@@ -148,11 +148,11 @@ std::vector<AuUnit> BuildUnits() {
   AddSided(u, Linear(46, L, upper_lid, {1.1, 0.5, 1.0}, 0.93, lid_down));
 
   // Midline mouth units.
-  u.push_back(Linear(17, N, {0, -6.0, 10.6}, {1.6, 1.2, 2.0}, 0.35, {0, 0.8, 0.6}));  // Chin and lower lip up.
+  u.push_back(Linear(17, N, {0, -6.6, 10.8}, {1.6, 1.4, 2.0}, 0.4, {0, 0.8, 0.6}));  // Chin and lower lip up.
   {
     AngleMatrix pucker = AngleMatrix::Zero();
     pucker(0, 0) = 0.35;  // a = pi/2 + 0.35 x: forward at the midline, turning medial toward the corners.
-    u.push_back(Linear(18, N, {0, kMouthY, 11.3}, {1.4, 0.9, 1.6}, 0.5, {0, 0, 1}, pucker));
+    u.push_back(Linear(18, N, {0, kMouthY, 11.3}, {1.8, 0.9, 1.6}, 0.55, {0, 0, 1}, pucker));
   }
   u.push_back(Linear(22, N, {0, kMouthY, 11.3}, {1.3, 0.8, 1.6}, 0.45, {0, 0, 1}, ElevationByHeight(1.2)));
   u.push_back(Linear(23, N, {0, kMouthY, 11.3}, {1.4, 0.6, 1.6}, 0.25, {0, 0, -1}, ElevationByHeight(-2.5)));
