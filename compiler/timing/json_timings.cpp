@@ -4,6 +4,7 @@
 // so a small scanner walks the raw text to check nesting depth and duplicate keys (which the
 // parser would silently merge) and, on a semantic error, to find the offending value's offset.
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <unordered_set>
@@ -147,6 +148,20 @@ class Scanner {
 
 struct TooDeep {};
 
+bool IsUsedKey(const std::string& key) {
+  static const char* kUsed[] = {"word", "text", "start", "end", "case", "words", "segments", "tiers", "entries", "transcript"};
+  for (const char* used : kUsed)
+    if (key == used) return true;
+  std::string lower = key;
+  for (char& c : lower)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c + 32);
+  auto ends = [&](const char* suffix) {
+    size_t n = std::strlen(suffix);
+    return lower.size() >= n && lower.compare(lower.size() - n, n, suffix) == 0;
+  };
+  return ends("words") || ends("word");  // MFA speaker tiers "ann - words"
+}
+
 class JsonReader {
  public:
   JsonReader(const ReadContext& ctx, WordTimingFile& out) : ctx_(ctx), out_(out) {}
@@ -157,10 +172,13 @@ class JsonReader {
     json doc;
     try {
       // The scanner already bounds the depth; the callback keeps the parser safe on its own.
-      doc = json::parse(ctx_.text.begin(), ctx_.text.end(), [](int depth, json::parse_event_t event, json&) {
+      doc = json::parse(ctx_.text.begin(), ctx_.text.end(), [](int depth, json::parse_event_t event, json& parsed) {
         if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
             depth > kMaxDepth)
           throw TooDeep{};
+        // Members no reader uses (Gentle's phones, WhisperX's chars and scores) are not built:
+        // they are most of a large file's tree.
+        if (event == json::parse_event_t::key && parsed.is_string()) return IsUsedKey(parsed.get_ref<const std::string&>());
         return true;
       });
     } catch (const json::parse_error& e) {

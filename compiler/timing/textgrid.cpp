@@ -125,6 +125,27 @@ struct Tier {
   std::vector<Interval> items;
 };
 
+std::string LowerAscii(std::string_view s) {
+  std::string out(Trim(s));
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c + 32);
+  return out;
+}
+
+bool IsWordTierName(const std::string& name) {
+  std::string n = LowerAscii(name);
+  auto ends = [&](std::string_view suffix) {
+    return n.size() >= suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  // MFA names speaker tiers "speaker - words".
+  return n == "words" || n == "word" || ends(" - words") || ends(" - word");
+}
+
+bool IsSilenceLabel(std::string_view text) {
+  std::string n = LowerAscii(text);
+  return n.empty() || n == "sp" || n == "sil" || n == "<sil>" || n == "<eps>";
+}
+
 class TextGridParser {
  public:
   explicit TextGridParser(const ReadContext& ctx) : ctx_(ctx), lexer_(ctx) {}
@@ -148,7 +169,8 @@ class TextGridParser {
     }
     size_t tier_count;
     if (!Count(t, "the number of tiers", tier_count)) return false;
-    size_t intervals_total = 0;
+    size_t intervals_total = 0, kept_words = 0;
+    bool kept_fallback = false;  // The first interval tier is kept in case no tier is named "words".
     for (size_t k = 0; k < tier_count; ++k) {
       Tier tier;
       std::string which = "tier " + std::to_string(k + 1);
@@ -169,6 +191,9 @@ class TextGridParser {
       if (intervals_total > kMaxIntervals)
         return ctx_.Fail(t.offset, t.length,
                          "the TextGrid has more than " + std::to_string(kMaxIntervals) + " intervals (the limit)");
+      bool keep = tier.intervals && (IsWordTierName(tier.name) || !kept_fallback);
+      kept_fallback = kept_fallback || tier.intervals;
+      double last_xmax = 0;
       for (size_t i = 0; i < count; ++i) {
         std::string item = (tier.intervals ? "interval " : "point ") + std::to_string(i + 1) + " of " + which;
         Interval in;
@@ -183,14 +208,21 @@ class TextGridParser {
         if (tier.intervals && in.xmin > in.xmax)
           return ctx_.Fail(first.offset, first.length,
                            item + ": xmin " + FormatTime(in.xmin) + " is greater than xmax " + FormatTime(in.xmax));
-        if (!tier.items.empty() && in.xmin < tier.items.back().xmax - 1e-9)
+        if (i > 0 && in.xmin < last_xmax - 1e-9)
           return ctx_.Fail(first.offset, first.length,
                            item + " starts at " + FormatTime(in.xmin) + ", before the previous one ends at " +
-                               FormatTime(tier.items.back().xmax));
-        // Only interval tiers can hold words; points are read for validation and then dropped.
-        tier.items.push_back(std::move(in));
+                               FormatTime(last_xmax));
+        last_xmax = in.xmax;
+        // Only tiers that may be chosen keep their words: phones and point tiers are validated
+        // and dropped, so memory follows the word count, not the file's interval count.
+        if (keep && !IsSilenceLabel(in.text)) {
+          if (kept_words >= kMaxTimingWords)
+            return ctx_.Fail(first.offset, first.length,
+                             "the timing file has more than " + std::to_string(kMaxTimingWords) + " words (the limit)");
+          ++kept_words;
+          tier.items.push_back(std::move(in));
+        }
       }
-      if (!tier.intervals) tier.items.clear();
       tiers.push_back(std::move(tier));
     }
     return true;
@@ -231,27 +263,6 @@ class TextGridParser {
   Lexer lexer_;
 };
 
-std::string LowerAscii(std::string_view s) {
-  std::string out(Trim(s));
-  for (char& c : out)
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c + 32);
-  return out;
-}
-
-bool IsWordTierName(const std::string& name) {
-  std::string n = LowerAscii(name);
-  auto ends = [&](std::string_view suffix) {
-    return n.size() >= suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  // MFA names speaker tiers "speaker - words".
-  return n == "words" || n == "word" || ends(" - words") || ends(" - word");
-}
-
-bool IsSilenceLabel(std::string_view text) {
-  std::string n = LowerAscii(text);
-  return n.empty() || n == "sp" || n == "sil" || n == "<sil>" || n == "<eps>";
-}
-
 }  // namespace
 
 bool ParseTextGrid(const ReadContext& ctx, WordTimingFile& out) {
@@ -272,7 +283,7 @@ bool ParseTextGrid(const ReadContext& ctx, WordTimingFile& out) {
   std::vector<std::pair<const Interval*, size_t>> intervals;  // (interval, order) for a stable merge
   for (const Tier* tier : chosen)
     for (const Interval& in : tier->items)
-      if (!IsSilenceLabel(in.text)) intervals.emplace_back(&in, intervals.size());
+      intervals.emplace_back(&in, intervals.size());
   std::stable_sort(intervals.begin(), intervals.end(),
                    [](const auto& a, const auto& b) { return a.first->xmin < b.first->xmin; });
   for (const auto& [in, order] : intervals)
