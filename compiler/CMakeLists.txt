@@ -9,3 +9,15 @@ add_library(mien_syntax STATIC syntax/parse.cpp syntax/values.cpp)
 target_include_directories(mien_syntax PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien_syntax PUBLIC mien_diagnostics PRIVATE mien_grammar fmt::fmt)
 target_compile_options(mien_syntax PRIVATE ${MIEN_WARNINGS})
+
+# Semantic passes, the grammar of expressions, codegen and the pipeline that runs them.
+add_library(mien_compiler STATIC
+  sema/settings.cpp sema/resolve.cpp sema/structure.cpp sema/instances.cpp
+  rules/rules.cpp rules/exclusive.cpp rules/opposing.cpp rules/placement.cpp rules/hold.cpp
+  rules/saturation.cpp rules/follows.cpp
+  codegen/codegen.cpp
+  driver/compile.cpp)
+target_include_directories(mien_compiler PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mien_compiler PUBLIC mien_dictionary mien_syntax mien_timing mien_timeline mien_diagnostics
+  PRIVATE fmt::fmt)
+target_compile_options(mien_compiler PRIVATE ${MIEN_WARNINGS})

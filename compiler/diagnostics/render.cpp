@@ -1,5 +1,7 @@
 #include "compiler/diagnostics/render.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
@@ -82,7 +84,8 @@ class TextRenderer {
 
   void Render(const Diagnostics& diagnostics) {
     int shown = 0, hidden = 0;
-    for (const Diagnostic& d : diagnostics.all()) {
+    for (const Diagnostic* p : InSourceOrder(diagnostics)) {
+      const Diagnostic& d = *p;
       if (shown >= options_.max_shown) {
         ++hidden;
         continue;
@@ -117,6 +120,22 @@ class TextRenderer {
   std::string out_;
 };
 
+}  // namespace
+
+std::vector<const Diagnostic*> InSourceOrder(const Diagnostics& diagnostics) {
+  std::vector<const Diagnostic*> order;
+  for (const Diagnostic& d : diagnostics.all()) order.push_back(&d);
+  // Whole-file problems first, then by file and position; emission order breaks ties.
+  std::stable_sort(order.begin(), order.end(), [](const Diagnostic* a, const Diagnostic* b) {
+    if (a->range.valid() != b->range.valid()) return !a->range.valid();
+    if (a->range.file != b->range.file) return a->range.file < b->range.file;
+    return a->range.begin < b->range.begin;
+  });
+  return order;
+}
+
+namespace {
+
 nlohmann::json Location(const SourceManager& sources, const SourceRange& range, const std::string& path) {
   nlohmann::json j = nlohmann::json::object();
   if (!range.valid()) {
@@ -143,7 +162,8 @@ std::string RenderText(const Diagnostics& diagnostics, const RenderOptions& opti
 
 std::string RenderJson(const Diagnostics& diagnostics) {
   nlohmann::json list = nlohmann::json::array();
-  for (const Diagnostic& d : diagnostics.all()) {
+  for (const Diagnostic* p : InSourceOrder(diagnostics)) {
+    const Diagnostic& d = *p;
     const DiagKindInfo& info = InfoOf(d.kind);
     nlohmann::json j = Location(diagnostics.sources(), d.range, d.path);
     j["code"] = info.code;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "compiler/diagnostics/diagnostic.h"
 
@@ -15,6 +16,9 @@ struct RenderOptions {
 // "file:line:col: severity: message [CODE]" + source line + "^~~~" underline + notes + fix-its,
 // then a summary line ("2 errors, 1 warning generated.") when anything was printed.
 std::string RenderText(const Diagnostics& diagnostics, const RenderOptions& options = {});
+
+// The diagnostics sorted by file and position (whole-file ones first), as both renderers print them.
+std::vector<const Diagnostic*> InSourceOrder(const Diagnostics& diagnostics);
 
 // A JSON array of {code, slug, severity, file, line, column, end_line, end_column, message,
 // notes[], fix}; stable for tools (docs/diagnostics.md).

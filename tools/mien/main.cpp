@@ -14,15 +14,19 @@ int main(int argc, char** argv) {
     const char* help;
     std::unique_ptr<mien::cli::Command> command;
   };
-  Entry entries[] = {
+  std::vector<Entry> entries;
+  Entry all[] = {
       {"compile", "Compile a script to an AU timeline (JSON or CSV)", mien::cli::MakeCompileCommand()},
       {"lint", "Check scripts against the grammar of expressions", mien::cli::MakeLintCommand()},
       {"dict", "List, show, search, check or export the nonverbal dictionary", mien::cli::MakeDictCommand()},
       {"explain", "Explain a diagnostic code with an example", mien::cli::MakeExplainCommand()},
+#ifdef MIEN_WITH_RUNTIME
       {"fit", "Fit the parametric AU model to a person's measured face shapes", mien::cli::MakeFitCommand()},
       {"validate", "Score a fitted AU model against the real AU shapes", mien::cli::MakeValidateCommand()},
       {"render", "Deform a face mesh by a timeline: OBJ sequence and PC2 point cache", mien::cli::MakeRenderCommand()},
+#endif
   };
+  for (Entry& e : all) entries.push_back(std::move(e));
   mien::cli::Command* chosen = nullptr;
   for (Entry& entry : entries) {
     CLI::App* sub = app.add_subcommand(entry.name, entry.help);

@@ -1,0 +1,83 @@
+#include "tools/mien/cli_common.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+
+#include "compiler/diagnostics/render.h"
+
+namespace mien::cli {
+
+void CommonOptions::Register(CLI::App& app, bool with_search) {
+  app.add_option("--diagnostics-format", diagnostics_format, "How diagnostics are printed")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  app.add_option("--color", color, "Colour diagnostics")->check(CLI::IsMember({"auto", "always", "never"}))->capture_default_str();
+  if (with_search) {
+    app.add_option("--stdlib", stdlib_dir, "Folder of the standard library (default: $MIEN_STDLIB or the built-in one)");
+    app.add_option("-I,--include", include_dirs, "Extra folders where @import finds modules");
+  }
+}
+
+ModuleSearchPath CommonOptions::Search() const {
+  ModuleSearchPath search;
+  search.stdlib_dir = stdlib_dir.empty() ? DefaultStdlibDir() : stdlib_dir;
+  search.dirs = include_dirs;
+  return search;
+}
+
+void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& options) {
+  if (options.diagnostics_format == "json") {
+    std::cerr << RenderJson(diagnostics);
+    return;
+  }
+  RenderOptions render;
+  render.color = options.color == "always" || (options.color == "auto" && isatty(STDERR_FILENO) && std::getenv("NO_COLOR") == nullptr);
+  std::cerr << RenderText(diagnostics, render);
+}
+
+bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string& error) {
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  int fd = mkstemp(name.data());
+  if (fd < 0) {
+    error = std::string("cannot create a file in ") + dir.string() + ": " + std::strerror(errno);
+    return false;
+  }
+  size_t written = 0;
+  while (written < contents.size()) {
+    ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      error = std::string("cannot write ") + path + ": " + std::strerror(errno);
+      ::close(fd);
+      ::unlink(name.data());
+      return false;
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    error = std::string("cannot write ") + path + ": " + std::strerror(errno);
+    ::unlink(name.data());
+    return false;
+  }
+  ::chmod(name.data(), 0644);
+  if (std::rename(name.data(), path.c_str()) != 0) {
+    error = std::string("cannot write ") + path + ": " + std::strerror(errno);
+    ::unlink(name.data());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace mien::cli

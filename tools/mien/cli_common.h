@@ -1,0 +1,33 @@
+// Pieces every subcommand shares: diagnostics output options, search paths, atomic writes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "compiler/diagnostics/diagnostic.h"
+#include "dictionary/loader.h"
+
+namespace mien::cli {
+
+// --diagnostics-format, --color, --stdlib and -I, registered on a subcommand.
+struct CommonOptions {
+  std::string diagnostics_format = "text";
+  std::string color = "auto";
+  std::string stdlib_dir;
+  std::vector<std::string> include_dirs;
+
+  void Register(CLI::App& app, bool with_search = true);
+  ModuleSearchPath Search() const;
+};
+
+// Prints the collected diagnostics to stderr in the chosen format.
+void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& options);
+
+// Writes `contents` to `path` through a temporary file in the same folder and a rename, so a
+// reader never sees a half-written file and a failure leaves any previous file untouched.
+// On failure returns false and sets `error`.
+bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string& error);
+
+}  // namespace mien::cli

@@ -1,0 +1,78 @@
+// `mien compile FILE -o OUT`: a script to an AU timeline.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "compiler/driver/compile.h"
+#include "compiler/timeline/timeline_json.h"
+#include "tools/mien/cli_common.h"
+#include "tools/mien/command.h"
+
+namespace mien::cli {
+namespace {
+
+class CompileCommand : public Command {
+ public:
+  void Setup(CLI::App& app) override {
+    app.add_option("file", input_, "The script to compile (.mien)")->required();
+    app.add_option("-o,--output", output_, "Where to write the timeline ('-' for standard output)")->required();
+    app.add_option("--format", format_, "Output format")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
+    app.add_option("--fps", fps_, "Frame rate of the samples (overrides @fps)")->check(CLI::Range(1.0, 1000.0));
+    app.add_option("--timing", timing_, "Word-timing file (TextGrid, JSON word list, WebVTT, SRT; overrides @timing)");
+    app.add_option("--project", project_, "Project file with @rule and @set lines (default: nearest mien.project)");
+    app.add_option("--depfile", depfile_, "Write a Makefile-style depfile listing every file read");
+    app.add_flag("--no-samples", no_samples_, "JSON: keep only the curves, not the per-frame samples");
+    common_.Register(app);
+  }
+
+  int Run() override {
+    SourceManager sources;
+    Diagnostics diagnostics(sources);
+    CompileOptions options;
+    options.search = common_.Search();
+    options.project_file = project_;
+    if (fps_ > 0) options.fps = fps_;
+    options.timing_file = timing_;
+    CompileResult result = CompileFile(input_, options, sources, diagnostics);
+    if (!diagnostics.has_errors() && result.produced) {
+      std::string text = format_ == "csv" ? TimelineToCsv(result.timeline) : TimelineToJson(result.timeline, !no_samples_);
+      std::string error;
+      if (output_ == "-") {
+        std::cout << text;
+      } else if (!WriteFileAtomically(output_, text, error)) {
+        diagnostics.EmitForPath(DiagKind::OutputNotWritable, output_, error);
+      }
+      if (!depfile_.empty() && !diagnostics.has_errors()) {
+        std::string deps = fmt::format("{}:", Escape(output_));
+        for (const std::string& f : result.files_read) deps += " \\\n  " + Escape(f);
+        deps += "\n";
+        if (!WriteFileAtomically(depfile_, deps, error)) diagnostics.EmitForPath(DiagKind::OutputNotWritable, depfile_, error);
+      }
+    }
+    PrintDiagnostics(diagnostics, common_);
+    return diagnostics.has_errors() ? kExitInputError : kExitOk;
+  }
+
+ private:
+  // Makefile depfile escaping of spaces and '#'.
+  static std::string Escape(const std::string& path) {
+    std::string out;
+    for (char c : path) {
+      if (c == ' ' || c == '#') out += '\\';
+      if (c == '$') out += '$';
+      out += c;
+    }
+    return out;
+  }
+
+  std::string input_, output_, format_ = "json", timing_, project_, depfile_;
+  double fps_ = 0;
+  bool no_samples_ = false;
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeCompileCommand() { return std::make_unique<CompileCommand>(); }
+
+}  // namespace mien::cli

@@ -1,0 +1,171 @@
+// `mien dict list|show|search|check|export`: the nonverbal dictionary from the command line.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "dictionary/check.h"
+#include "dictionary/json_io.h"
+#include "tools/mien/cli_common.h"
+#include "tools/mien/command.h"
+
+namespace mien::cli {
+namespace {
+
+std::string AuList(const Expression& e) {
+  std::string out;
+  for (const AuSpec& a : e.aus) {
+    if (!out.empty()) out += "+";
+    if (a.laterality == Laterality::Left) out += "L";
+    if (a.laterality == Laterality::Right) out += "R";
+    out += std::to_string(a.au);
+    // Print the FACS letter when the intensity is one of A-E, else the number.
+    int level = static_cast<int>(a.intensity * 5 + 0.5);
+    if (a.intensity < 1.0 && level >= 1 && std::abs(level / 5.0 - a.intensity) < 1e-9) out += static_cast<char>('A' + level - 1);
+    else if (a.intensity < 1.0) out += fmt::format("@{:g}", a.intensity);
+  }
+  return out;
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+class DictCommand : public Command {
+ public:
+  void Setup(CLI::App& app) override {
+    app.require_subcommand(1);
+    auto modules = [this](CLI::App* sub) {
+      sub->add_option("-m,--module", modules_, "Modules or dictionary files to load (default: stdlib)");
+      common_.Register(*sub);
+    };
+    CLI::App* list = app.add_subcommand("list", "List the entries: name, category, AUs, emblems");
+    list->add_option("--category", category_, "Only entries of this category");
+    modules(list);
+    list->callback([this] { action_ = "list"; });
+    CLI::App* show = app.add_subcommand("show", "Show one entry in full");
+    show->add_option("name", query_, "Name, emblem or alias")->required();
+    modules(show);
+    show->callback([this] { action_ = "show"; });
+    CLI::App* search = app.add_subcommand("search", "Find entries whose names, meaning or usage mention a word");
+    search->add_option("text", query_, "Text to look for (case-insensitive)")->required();
+    modules(search);
+    search->callback([this] { action_ = "search"; });
+    CLI::App* check = app.add_subcommand("check", "Lint a dictionary: duplicates, unknown AUs, exclusive AUs, relations ...");
+    check->add_option("modules", modules_, "Modules or files to check (default: stdlib)");
+    common_.Register(*check);
+    check->callback([this] { action_ = "check"; });
+    CLI::App* exp = app.add_subcommand("export", "Write the dictionary as JSON (schema: docs/dictionary-format.md)");
+    exp->add_option("-o,--output", output_, "Output file ('-' for standard output)")->capture_default_str();
+    modules(exp);
+    exp->callback([this] { action_ = "export"; });
+  }
+
+  int Run() override {
+    SourceManager sources;
+    Diagnostics diagnostics(sources);
+    std::vector<std::string> names = modules_.empty() ? std::vector<std::string>{"stdlib"} : modules_;
+    LoadResult loaded = LoadModules(names, sources, diagnostics, common_.Search());
+    const Dictionary& dict = loaded.dictionary;
+    int status = kExitOk;
+    if (action_ == "check") {
+      CheckDictionary(dict, diagnostics);
+      if (!diagnostics.has_errors()) {
+        std::cout << fmt::format("{} entries and {} AUs in {} module{}: no errors\n", dict.entries().size(), dict.aus().size(),
+                                 dict.modules().size(), dict.modules().size() == 1 ? "" : "s");
+      }
+    } else if (!diagnostics.has_errors()) {
+      if (action_ == "list") status = List(dict);
+      else if (action_ == "show") status = Show(dict, diagnostics);
+      else if (action_ == "search") status = Search(dict);
+      else if (action_ == "export") status = Export(dict, diagnostics);
+    }
+    PrintDiagnostics(diagnostics, common_);
+    if (diagnostics.has_errors()) return kExitInputError;
+    return status;
+  }
+
+ private:
+  int List(const Dictionary& dict) {
+    int shown = 0;
+    std::cout << fmt::format("{:<28} {:<15} {:<24} {}\n", "NAME", "CATEGORY", "AUS", "EMBLEMS AND ALIASES");
+    for (const Expression& e : dict.entries()) {
+      if (!category_.empty() && e.category != category_) continue;
+      std::vector<std::string> also = e.emblems;
+      also.insert(also.end(), e.aliases.begin(), e.aliases.end());
+      std::cout << fmt::format("{:<28} {:<15} {:<24} {}\n", e.name, e.category, AuList(e), Join(also));
+      ++shown;
+    }
+    std::cout << fmt::format("{} entries\n", shown);
+    return kExitOk;
+  }
+
+  int Show(const Dictionary& dict, Diagnostics& diagnostics) {
+    const Expression* e = dict.Lookup(query_);
+    if (!e) {
+      auto suggestions = dict.Suggest(query_);
+      std::string message = fmt::format("no entry is named '{}'", query_);
+      if (!suggestions.empty()) message += fmt::format("; did you mean '{}'?", suggestions[0]);
+      diagnostics.EmitForPath(DiagKind::UnknownEmblem, "mien dict show", message);
+      return kExitInputError;
+    }
+    std::cout << fmt::format("{}  ({}, module {})\n", e->name, e->category, e->module);
+    if (!e->emblems.empty()) std::cout << fmt::format("  emblems:   {}\n", Join(e->emblems));
+    if (!e->aliases.empty()) std::cout << fmt::format("  aliases:   {}\n", Join(e->aliases));
+    std::cout << "  AUs:       ";
+    for (size_t i = 0; i < e->aus.size(); ++i) {
+      const AuSpec& a = e->aus[i];
+      const AuInfo* info = dict.FindAu(a.au);
+      std::cout << fmt::format("{}{}AU{} {} at {:.2f}", i ? "\n             " : "",
+                               a.laterality == Laterality::Left ? "L" : a.laterality == Laterality::Right ? "R" : "", a.au,
+                               info ? "(" + info->name + ")" : "(not in the catalogue)", a.intensity);
+    }
+    std::cout << "\n";
+    std::cout << fmt::format("  timing:    onset {:g}s, apex {:g}s, offset {:g}s; longest plausible hold {:g}s\n", e->onset,
+                             e->apex, e->offset, e->max_hold.value_or(DefaultMaxHold(e->category)));
+    std::cout << fmt::format("  placement: {}\n", PlacementName(e->placement));
+    if (!e->opposes.empty()) std::cout << fmt::format("  opposes:   {}\n", Join(e->opposes));
+    if (!e->follows.empty()) std::cout << fmt::format("  follows:   {}\n", Join(e->follows));
+    std::cout << fmt::format("  meaning:   {}\n  usage:     {}\n", e->meaning, e->usage);
+    if (!e->source.empty()) std::cout << fmt::format("  source:    {}\n", e->source);
+    return kExitOk;
+  }
+
+  int Search(const Dictionary& dict) {
+    std::string needle = Fold(query_);
+    int found = 0;
+    for (const Expression& e : dict.entries()) {
+      std::string hay = Fold(e.name + " " + Join(e.emblems) + " " + Join(e.aliases) + " " + e.meaning + " " + e.usage);
+      if (hay.find(needle) == std::string::npos) continue;
+      std::cout << fmt::format("{:<28} {:<24} {}\n", e.name, AuList(e), e.meaning);
+      ++found;
+    }
+    std::cout << fmt::format("{} entr{} mention '{}'\n", found, found == 1 ? "y" : "ies", query_);
+    return found ? kExitOk : kExitInputError;
+  }
+
+  int Export(const Dictionary& dict, Diagnostics& diagnostics) {
+    std::string json = ExportDictionaryJson(dict);
+    if (output_ == "-") {
+      std::cout << json;
+      return kExitOk;
+    }
+    std::string error;
+    if (!WriteFileAtomically(output_, json, error)) {
+      diagnostics.EmitForPath(DiagKind::OutputNotWritable, output_, error);
+      return kExitInputError;
+    }
+    return kExitOk;
+  }
+
+  std::vector<std::string> modules_;
+  std::string action_, query_, category_, output_ = "-";
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeDictCommand() { return std::make_unique<DictCommand>(); }
+
+}  // namespace mien::cli

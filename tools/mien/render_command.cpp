@@ -1,0 +1,256 @@
+// `mien render`: timeline + AU model + mesh -> deformed meshes (OBJ sequence, PC2 point cache).
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "compiler/timeline/timeline_json.h"
+#include "mien/runtime/align.h"
+#include "mien/runtime/default_face.h"
+#include "mien/runtime/deform.h"
+#include "mien/runtime/mesh_io.h"
+#include "mien/runtime/model_io.h"
+#include "mien/runtime/pc2.h"
+#include "tools/mien/cli_common.h"
+#include "tools/mien/command.h"
+
+namespace mien::cli {
+namespace {
+
+using namespace mien::runtime;
+
+class RenderCommand : public Command {
+ public:
+  void Setup(CLI::App& app) override {
+    app.add_option("timeline", timeline_path_, "Timeline JSON (mien compile --format json)")->required();
+    app.add_option("--model", model_path_, "AU model (JSON from mien fit); default: the built-in face's");
+    app.add_option("--mesh", mesh_path_, "Mesh to deform (OBJ); default: the built-in face");
+    app.add_option("--obj-dir", obj_dir_, "Write one OBJ per frame here (frame_00000.obj, ...)");
+    app.add_option("--pc2", pc2_path_, "Write the whole animation as a PC2 point cache");
+    app.add_option("--track", track_, "Speaker whose track to render (default: the first)");
+    app.add_option("--align", align_path_,
+                   "Landmarks JSON {\"mesh\":{NAME:vertex},\"model\":{NAME:[x,y,z]}} for a mesh in another frame");
+    common_.Register(app, /*with_search=*/false);
+  }
+
+  int Run() override {
+    SourceManager sources;
+    Diagnostics diagnostics(sources);
+    if (obj_dir_.empty() && pc2_path_.empty())
+      return Usage(diagnostics, "mien render", "give --obj-dir DIR and/or --pc2 FILE");
+    if (model_path_.empty() != mesh_path_.empty())
+      return Usage(diagnostics, "mien render", "give both --model and --mesh, or neither (the built-in face)");
+
+    std::optional<std::string> text = ReadFileBytes(timeline_path_, diagnostics);
+    if (!text) return Fail(diagnostics);
+    Timeline timeline;
+    std::string error;
+    if (!TimelineFromJson(*text, timeline, error)) {
+      diagnostics.EmitForPath(DiagKind::TimelineMalformed, timeline_path_, error);
+      return Fail(diagnostics);
+    }
+    if (!(timeline.fps > 0) || !std::isfinite(timeline.duration) || timeline.duration < 0 ||
+        timeline.duration * timeline.fps > 1e7) {
+      diagnostics.EmitForPath(DiagKind::TimelineMalformed, timeline_path_,
+                              fmt::format("fps {} and duration {} s give no usable frame count", timeline.fps,
+                                          timeline.duration));
+      return Fail(diagnostics);
+    }
+    const Track* track = nullptr;
+    for (const Track& t : timeline.tracks)
+      if (track_.empty() || t.speaker == track_) {
+        track = &t;
+        break;
+      }
+    if (!track) {
+      diagnostics.EmitForPath(DiagKind::TimelineMalformed, timeline_path_,
+                              track_.empty() ? "the timeline has no track" : fmt::format("no track for speaker '{}'", track_));
+      return Fail(diagnostics);
+    }
+
+    Mesh mesh;
+    AuModel model;
+    if (model_path_.empty()) {
+      DefaultFace face = MakeDefaultFace();
+      mesh = std::move(face.mesh);
+      model = std::move(face.model);
+    } else {
+      std::optional<AuModel> m = LoadModel(model_path_, sources, diagnostics);
+      std::optional<Mesh> g = LoadObj(mesh_path_, sources, diagnostics);
+      if (!m || !g) return Fail(diagnostics);
+      model = std::move(*m);
+      mesh = std::move(*g);
+    }
+
+    // A mesh in another frame is deformed in the model's frame and mapped back.
+    Positions frame_vertices = mesh.vertices;
+    Similarity to_model, back;
+    bool aligned = false;
+    if (!align_path_.empty()) {
+      if (!Align(mesh, sources, diagnostics, to_model)) return Fail(diagnostics);
+      frame_vertices = Transform(to_model, mesh.vertices);
+      back = to_model.Inverse();
+      aligned = true;
+    }
+
+    Deformer deformer(model, frame_vertices);
+    const std::vector<const AuUnit*>& units = deformer.units();
+    // Each unit takes the largest value of the channels that drive it: its own (au, side), a
+    // side-less channel for a sided unit (bilateral = left plus right), or either side for a
+    // side-less unit.
+    std::vector<std::vector<const Channel*>> drivers(units.size());
+    for (const Channel& channel : track->channels) {
+      bool used = false;
+      for (size_t u = 0; u < units.size(); ++u) {
+        const AuUnit& unit = *units[u];
+        if (unit.au != channel.au) continue;
+        bool exact = unit.side == channel.side;
+        bool bilateral = channel.side == Side::None && !model.Find(channel.au, Side::None);
+        bool sideless_unit = unit.side == Side::None && !model.Find(channel.au, channel.side);
+        if (exact || bilateral || sideless_unit) {
+          drivers[u].push_back(&channel);
+          used = true;
+        }
+      }
+      if (!used)
+        diagnostics.EmitForPath(DiagKind::AuNotInModel, model_path_.empty() ? "built-in face" : model_path_,
+                                fmt::format("the timeline drives {} but the model has no unit for it", channel.Name()));
+    }
+
+    const int frames = timeline.frame_count();
+    const int n = static_cast<int>(mesh.vertices.rows());
+    Pc2Writer pc2;
+    if (!pc2_path_.empty() && !pc2.Open(pc2_path_, n, frames, 0.0f, 1.0f, diagnostics)) return Fail(diagnostics);
+    if (!obj_dir_.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(obj_dir_, ec);
+      if (ec) {
+        diagnostics.EmitForPath(DiagKind::OutputNotWritable, obj_dir_, fmt::format("cannot create: {}", ec.message()));
+        return Fail(diagnostics);
+      }
+    }
+    std::vector<float> xyz(3 * static_cast<size_t>(n));
+    std::vector<double> tau(units.size());
+    Positions out(n, 3);
+    int max_active = 0;
+    double deform_seconds = 0;
+    for (int f = 0; f < frames; ++f) {
+      const double t = f / timeline.fps;
+      int active = 0;
+      for (size_t u = 0; u < units.size(); ++u) {
+        double value = 0;
+        for (const Channel* c : drivers[u]) {
+          double v = static_cast<int>(c->samples.size()) == frames ? c->samples[static_cast<size_t>(f)] : EvaluateChannel(*c, t);
+          value = std::max(value, v);
+        }
+        tau[u] = std::isfinite(value) ? std::clamp(value, 0.0, 1.0) : 0.0;
+        active += tau[u] > 0;
+      }
+      max_active = std::max(max_active, active);
+      auto start = std::chrono::steady_clock::now();
+      deformer.Apply(tau, xyz.data());
+      if (aligned) {
+        for (int i = 0; i < n; ++i) {
+          Eigen::Vector3d p = back.Apply(Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
+          for (int k = 0; k < 3; ++k) xyz[3 * static_cast<size_t>(i) + k] = static_cast<float>(p(k));
+        }
+      }
+      deform_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!pc2_path_.empty()) pc2.WriteFrame(xyz.data());
+      if (!obj_dir_.empty()) {
+        for (int i = 0; i < n; ++i)
+          for (int k = 0; k < 3; ++k) out(i, k) = xyz[3 * static_cast<size_t>(i) + k];
+        std::string path = (std::filesystem::path(obj_dir_) / fmt::format("frame_{:05d}.obj", f)).string();
+        if (!WriteObj(path, mesh, out, diagnostics)) return Fail(diagnostics);
+      }
+    }
+    if (!pc2_path_.empty() && !pc2.Commit(diagnostics)) return Fail(diagnostics);
+    fmt::print("rendered {} frames at {} fps, {} vertices, {} of {} units driven (at most {} at once)\n", frames,
+               timeline.fps, n, std::count_if(drivers.begin(), drivers.end(), [](auto& d) { return !d.empty(); }),
+               units.size(), max_active);
+    fmt::print("deformation: {:.2f} ms per frame{}\n", frames ? 1e3 * deform_seconds / frames : 0.0,
+               aligned ? " (including the alignment back to the mesh frame)" : "");
+    if (!obj_dir_.empty()) fmt::print("OBJ sequence: {}/frame_00000.obj ...\n", obj_dir_);
+    if (!pc2_path_.empty()) fmt::print("point cache: {}\n", pc2_path_);
+    PrintDiagnostics(diagnostics, common_);
+    return kExitOk;
+  }
+
+ private:
+  bool Align(const Mesh& mesh, SourceManager& sources, Diagnostics& diagnostics, Similarity& similarity) {
+    std::optional<std::string> text = ReadFileBytes(align_path_, diagnostics);
+    if (!text) return false;
+    nlohmann::json doc;
+    try {
+      doc = nlohmann::json::parse(*text);
+    } catch (const nlohmann::json::exception& e) {
+      diagnostics.EmitForPath(DiagKind::AlignmentFailed, align_path_, fmt::format("invalid JSON: {}", e.what()));
+      return false;
+    }
+    if (!doc.is_object() || !doc.contains("mesh") || !doc["mesh"].is_object() || !doc.contains("model") ||
+        !doc["model"].is_object()) {
+      diagnostics.EmitForPath(DiagKind::AlignmentFailed, align_path_, "expected objects \"mesh\" and \"model\"");
+      return false;
+    }
+    std::vector<Eigen::Vector3d> from, to;
+    for (auto& [name, value] : doc["mesh"].items()) {
+      if (!doc["model"].contains(name)) continue;
+      const auto& target = doc["model"][name];
+      Eigen::Vector3d p;
+      if (value.is_number_integer()) {
+        long long index = value.get<long long>();
+        if (index < 0 || index >= mesh.vertices.rows()) {
+          diagnostics.EmitForPath(DiagKind::MeshIndexOutOfRange, align_path_,
+                                  fmt::format("mesh.{}: vertex {} is out of range ({} vertices)", name, index,
+                                              mesh.vertices.rows()));
+          return false;
+        }
+        p = mesh.vertices.row(index).transpose();
+      } else if (value.is_string() && mesh.landmarks.count(value.get<std::string>())) {
+        p = mesh.vertices.row(mesh.landmarks.at(value.get<std::string>())).transpose();
+      } else {
+        diagnostics.EmitForPath(DiagKind::AlignmentFailed, align_path_,
+                                fmt::format("mesh.{}: expected a vertex index or a landmark name of the mesh", name));
+        return false;
+      }
+      if (!target.is_array() || target.size() != 3 || !target[0].is_number() || !target[1].is_number() ||
+          !target[2].is_number()) {
+        diagnostics.EmitForPath(DiagKind::AlignmentFailed, align_path_, fmt::format("model.{}: expected [x, y, z]", name));
+        return false;
+      }
+      from.push_back(p);
+      to.emplace_back(target[0].get<double>(), target[1].get<double>(), target[2].get<double>());
+    }
+    Positions a(static_cast<Eigen::Index>(from.size()), 3), b(static_cast<Eigen::Index>(to.size()), 3);
+    for (size_t i = 0; i < from.size(); ++i) {
+      a.row(static_cast<Eigen::Index>(i)) = from[i].transpose();
+      b.row(static_cast<Eigen::Index>(i)) = to[i].transpose();
+    }
+    if (!AlignSimilarity(a, b, similarity)) {
+      diagnostics.EmitForPath(DiagKind::AlignmentFailed, align_path_,
+                              fmt::format("{} shared landmarks: need at least 3, not collinear", from.size()));
+      return false;
+    }
+    return true;
+  }
+  int Fail(Diagnostics& diagnostics) {
+    PrintDiagnostics(diagnostics, common_);
+    return kExitInputError;
+  }
+  int Usage(Diagnostics& diagnostics, const std::string& what, const std::string& message) {
+    diagnostics.EmitForPath(DiagKind::RuntimeBadOption, what, message);
+    PrintDiagnostics(diagnostics, common_);
+    return kExitUsage;
+  }
+
+  CommonOptions common_;
+  std::string timeline_path_, model_path_, mesh_path_, obj_dir_, pc2_path_, track_, align_path_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeRenderCommand() { return std::make_unique<RenderCommand>(); }
+
+}  // namespace mien::cli
