@@ -142,10 +142,10 @@ std::vector<AuUnit> BuildUnits() {
   const Vec3 lid_down(0, -0.98, 0.18);
   AddSided(u, Linear(41, L, upper_lid, {0.8, 0.45, 0.8}, 0.3, lid_down));
   AddSided(u, Linear(42, L, upper_lid, {0.8, 0.45, 0.8}, 0.5, lid_down));
-  AddSided(u, Linear(43, L, upper_lid, {1.1, 0.5, 1.0}, 0.93, lid_down));
+  AddSided(u, Linear(43, L, upper_lid, {1.1, 0.5, 1.0}, 0.97, lid_down));
   AddSided(u, Linear(44, L, {kEyeX, 3.75, 9.6}, {0.8, 0.55, 0.8}, 0.3, {0, 0, 1}, ElevationByHeight(-3.0)));
-  AddSided(u, Linear(45, L, upper_lid, {1.1, 0.5, 1.0}, 0.93, lid_down));
-  AddSided(u, Linear(46, L, upper_lid, {1.1, 0.5, 1.0}, 0.93, lid_down));
+  AddSided(u, Linear(45, L, upper_lid, {1.1, 0.5, 1.0}, 0.97, lid_down));
+  AddSided(u, Linear(46, L, upper_lid, {1.1, 0.5, 1.0}, 0.97, lid_down));
 
   // Midline mouth units.
   u.push_back(Linear(17, N, {0, -6.6, 10.8}, {1.6, 1.4, 2.0}, 0.4, {0, 0.8, 0.6}));  // Chin and lower lip up.
