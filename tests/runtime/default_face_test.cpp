@@ -284,7 +284,7 @@ TEST(DefaultFaceTest, HeadTurnRotatesTheFaceAboutTheNeck) {
   const AuUnit& turn = Unit(51, Side::None);
   Vec3 nose = Landmark("nose_tip");
   Vec3 r = nose - turn.rotation.pivot;
-  Vec3 expected = Eigen::AngleAxisd(30 * M_PI / 180, Vec3::UnitY()) * r - r;
+  Vec3 expected = Eigen::AngleAxisd(30 * 3.14159265358979323846 / 180, Vec3::UnitY()) * r - r;
   Vec3 got = Move(51, Side::None, "nose_tip");
   EXPECT_LT((got - expected).norm(), 1e-9);
   EXPECT_GT(got.x(), 6.5);  // Turn left: the nose goes to the subject's left by about 7 cm.
