@@ -1,5 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# Compiler, dictionary and golden tests: one executable, test files mirroring the sources.
+add_library(mien_test_support STATIC support/compile_helpers.cpp)
+target_include_directories(mien_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mien_test_support PUBLIC mien_compiler GTest::gtest)
+target_compile_definitions(mien_test_support PUBLIC
+  MIEN_TEST_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib" MIEN_TEST_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+
+add_executable(compiler_tests
+  compiler/diagnostics/render_test.cpp
+  compiler/syntax/parse_test.cpp
+  compiler/timeline/timeline_test.cpp
+  compiler/sema/instances_test.cpp
+  compiler/rules/rules_test.cpp
+  dictionary/dictionary_test.cpp)
+target_link_libraries(compiler_tests PRIVATE mien_test_support GTest::gtest_main)
+gtest_discover_tests(compiler_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(golden_tests golden/golden_test.cpp)
+target_link_libraries(golden_tests PRIVATE mien_test_support GTest::gtest_main)
+gtest_discover_tests(golden_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compiler/timing/CMakeLists.txt)
   add_subdirectory(compiler/timing)
 endif()

@@ -9,9 +9,14 @@ namespace mien::rules {
 namespace {
 
 // " of 'smile'" for a dictionary entry; nothing for a raw AU emblem naming just that AU.
-std::string Of(const Instance& instance, int au) {
-  if (!instance.item->entry && NameOf(instance) == "AU" + std::to_string(au)) return "";
+std::string Of(const Instance& instance, const std::string& channel) {
+  if (!instance.item->entry && NameOf(instance) == channel) return "";
   return fmt::format(" of '{}'", NameOf(instance));
+}
+
+// "AU26", "L5", "R12": a channel as FACS writes it.
+std::string Label(const ChannelActivation& c) {
+  return (c.side == Side::Left ? "L" : c.side == Side::Right ? "R" : "AU") + std::to_string(c.au);
 }
 
 // Reports the first conflicting AU pair between two instances (or within one raw emblem).
@@ -26,8 +31,8 @@ void Pair(const Instance& later, const Instance& earlier, bool same, const Dicti
       if (dictionary.Excludes(a.au, b.au)) {
         std::string message =
             same ? fmt::format("'{}' asks for AU{} and AU{} at once, which are physically exclusive", NameOf(later), b.au, a.au)
-                 : fmt::format("AU{}{} is active while AU{}{} is; they are physically exclusive", a.au,
-                               Of(later, a.au), b.au, Of(earlier, b.au));
+                 : fmt::format("{}{} is active while {}{} is; they are physically exclusive", Label(a),
+                               Of(later, Label(a)), Label(b), Of(earlier, Label(b)));
         Diagnostic& d = diagnostics.Emit(DiagKind::ExclusiveAus, later.range, message);
         if (!same) {
           d.notes.push_back({earlier.range, fmt::format("'{}' is active from {:.2f}s to {:.2f}s", NameOf(earlier),

@@ -47,8 +47,9 @@ class Resolver {
 
  private:
   static std::string AuLabel(const AuSpec& a) {
-    std::string s = a.laterality == Laterality::Left ? "L" : a.laterality == Laterality::Right ? "R" : "";
-    return s + "AU" + std::to_string(a.au);
+    // As FACS writes them: AU12 for both sides, L12 / R12 for one.
+    std::string s = a.laterality == Laterality::Left ? "L" : a.laterality == Laterality::Right ? "R" : "AU";
+    return s + std::to_string(a.au);
   }
 
   std::optional<AuSpec> RawAu(const ValueToken& ref) {

@@ -105,6 +105,17 @@ std::string Friendly(std::string msg) {
   return out;
 }
 
+// Whether ANTLR's message names token `name` as a whole word ("RBRACK", not "STRAY_RBRACK").
+bool Mentions(const std::string& msg, const char* name) {
+  size_t len = std::strlen(name);
+  for (size_t at = msg.find(name); at != std::string::npos; at = msg.find(name, at + 1)) {
+    bool before = at == 0 || !(std::isalnum(static_cast<unsigned char>(msg[at - 1])) || msg[at - 1] == '_');
+    bool after = at + len >= msg.size() || !(std::isalnum(static_cast<unsigned char>(msg[at + len])) || msg[at + len] == '_');
+    if (before && after) return true;
+  }
+  return false;
+}
+
 // Turns syntax errors into diagnostics; counts those past the cap.
 class ErrorListener : public antlr4::BaseErrorListener {
  public:
@@ -125,16 +136,17 @@ class ErrorListener : public antlr4::BaseErrorListener {
         range.end = offsets_.Byte(stop + 1);
       }
       size_t type = offending->getType();
-      if ((type == MienLexer::NEWLINE || type == antlr4::Token::EOF) && msg.find("RBRACK") != std::string::npos) {
-        kind = DiagKind::UnclosedEmblem;
-        message = "the emblem is not closed: ']' expected before the end of the line";
-      } else if (type == antlr4::Token::EOF && msg.find("RBRACE") != std::string::npos) {
+      bool at_end = type == MienLexer::NEWLINE || type == antlr4::Token::EOF;
+      if (type == antlr4::Token::EOF && Mentions(msg, "RBRACE")) {
         kind = DiagKind::UnclosedEmblem;
         message = "the span is not closed: '}' expected before the end of the file";
-      } else if (type == antlr4::Token::EOF && msg.find("RCURLY") != std::string::npos) {
+      } else if (type == antlr4::Token::EOF && Mentions(msg, "RCURLY")) {
         kind = DiagKind::UnclosedEmblem;
         message = "the definition block is not closed: '}' expected before the end of the file";
-      } else if ((type == MienLexer::NEWLINE || type == antlr4::Token::EOF) && msg.find("COLON") != std::string::npos) {
+      } else if (at_end && Mentions(msg, "RBRACK")) {
+        kind = DiagKind::UnclosedEmblem;
+        message = "the emblem is not closed: ']' expected before the end of the line";
+      } else if (at_end && Mentions(msg, "COLON")) {
         kind = DiagKind::UnclosedEmblem;
         message = "the span's head is not closed: ':' expected after the emblem";
       }
@@ -302,12 +314,14 @@ class AstBuilder {
     return static_cast<int>(script_.speakers.size() - 1);
   }
 
-  void Word(antlr4::Token* token) {
+  void Word(antlr4::Token* token) { Word(token, token->getText(), RangeOf(token, token)); }
+
+  void Word(antlr4::Token*, std::string text, SourceRange range) {
     StartTurnIfBlank();
     SpeechToken w;
     w.kind = SpeechToken::Kind::Word;
-    w.text = token->getText();
-    w.range = RangeOf(token, token);
+    w.text = std::move(text);
+    w.range = range;
     script_.speech.push_back(std::move(w));
     script_.word_turn.push_back(turn_);
     int index = word_count_++;
@@ -335,7 +349,14 @@ class AstBuilder {
         return;
       }
       // Mid-line "OK:" is just a word and a colon.
-      Word(token);
+      std::string text = token->getText();
+      SourceRange range = RangeOf(token, token);
+      Word(token, text.substr(0, text.size() - 1), SourceRange{range.file, range.begin, range.end - 1});
+      SpeechToken pause;
+      pause.kind = SpeechToken::Kind::Pause;
+      pause.text = ":";
+      pause.range = SourceRange{range.file, range.end - 1, range.end};
+      script_.speech.push_back(std::move(pause));
     } else if (ctx->WORD()) {
       Word(token);
     } else if (ctx->PUNCT()) {

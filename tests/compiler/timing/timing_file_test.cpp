@@ -101,3 +101,46 @@ TEST(TimingFile, WordLimit) {
 
 }  // namespace
 }  // namespace mien
+
+namespace mien {
+namespace {
+
+std::string ReadData(const std::string& name) {
+  std::ifstream in(std::string(MIEN_TIMING_TEST_DATA) + "/" + name, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Every prefix (a truncated file) and many single-byte corruptions of each sample either parse
+// or give an error diagnostic; never a crash, never success with an error, never a failure
+// without one.
+TEST(TimingFile, TruncatedAndCorruptedSamplesNeverCrash) {
+  const char* names[] = {"hello_long.TextGrid", "hello_short.TextGrid", "gentle.json", "whisperx.json",
+                         "mfa.json",            "words.vtt",            "words.srt"};
+  const char replacements[] = {'"', '{', '[', ']', '-', '9', '.', ',', ':', '<', '\n', 'x', '\xC3'};
+  size_t failures = 0, runs = 0;
+  for (const char* name : names) {
+    std::string text = ReadData(name);
+    ASSERT_FALSE(text.empty()) << name;
+    auto check = [&](const std::string& variant) {
+      auto p = testing::ParseText(name, variant);
+      ++runs;
+      if (!p->ok) ++failures;
+      ASSERT_EQ(p->ok, !p->diagnostics.has_errors()) << name << ": " << p->Error();
+      for (const TimedWord& w : p->file.words) {
+        if (IsTimed(w)) ASSERT_LE(w.start, w.end) << name;
+        ASSERT_FALSE(w.text.empty()) << name;
+      }
+    };
+    for (size_t n = 0; n < text.size(); ++n) check(text.substr(0, n));
+    for (size_t at = 0; at < text.size(); at += 3)
+      for (char c : replacements) {
+        std::string corrupted = text;
+        corrupted[at] = c;
+        check(corrupted);
+      }
+  }
+  EXPECT_GT(failures, runs / 10);  // The corruptions do get noticed.
+}
+
+}  // namespace
+}  // namespace mien

@@ -1,0 +1,77 @@
+# Fuzz targets (tests/fuzz/targets/*_fuzz.cpp), built two ways:
+#
+#  * As its own top-level project, with clang, libFuzzer, ASan and UBSan (tools/ci/fuzz.sh):
+#      cmake -S tests/fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++
+#    It pulls in the whole Mien tree (without its tests and benchmarks) compiled with
+#    -fsanitize=fuzzer-no-link,address,undefined and links one libFuzzer binary per target.
+#  * From tests/CMakeLists.txt (add_subdirectory(fuzz)) with the normal compiler: the test
+#    `fuzz_replay` runs every target over its seeds (tests/fuzz/seeds/<target>/) and every
+#    input a fuzzer ever crashed on (tests/fuzz/regressions/<target>/), so findings stay fixed.
+set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.20)
+  project(MienFuzz LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "The fuzz build needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  get_filename_component(MIEN_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+  set(MIEN_FUZZ_SANITIZERS "address,undefined" CACHE STRING "Sanitizers next to libFuzzer")
+  set(MIEN_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(MIEN_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  # The runtime's loaders are fuzzed only when its sources are there (fuzz.sh decides).
+  option(MIEN_BUILD_RUNTIME "Build runtime/ and fuzz its loaders" OFF)
+  # Every object file gets coverage instrumentation and the sanitizers; only the fuzz binaries
+  # link libFuzzer's main().
+  add_compile_options(-fsanitize=fuzzer-no-link,${MIEN_FUZZ_SANITIZERS} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -Wno-defaulted-function-deleted)
+  add_link_options(-fsanitize=${MIEN_FUZZ_SANITIZERS})
+  # clang 14 cannot compile Debian's antlr4-runtime.h (pitfalls.md): our copy comes first.
+  include_directories(BEFORE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  add_subdirectory("${MIEN_ROOT}" mien)
+
+  foreach(target IN LISTS MIEN_FUZZ_TARGETS)
+    add_executable(${target}_fuzz targets/${target}_fuzz.cpp)
+    target_include_directories(${target}_fuzz PRIVATE "${MIEN_ROOT}")
+    target_link_libraries(${target}_fuzz PRIVATE mien_compiler mien_dictionary)
+    target_compile_definitions(${target}_fuzz PRIVATE MIEN_FUZZ_STDLIB_DIR="${MIEN_ROOT}/stdlib")
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  if(MIEN_BUILD_RUNTIME)
+    foreach(target IN LISTS MIEN_FUZZ_RUNTIME_TARGETS)
+      add_executable(${target}_fuzz targets/${target}_fuzz.cpp)
+      target_include_directories(${target}_fuzz PRIVATE "${MIEN_ROOT}")
+      target_link_libraries(${target}_fuzz PRIVATE mien_runtime)
+      target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+    endforeach()
+  endif()
+  return()
+endif()
+
+# ---- inside the normal build: replay seeds and regressions through every target
+set(MIEN_FUZZ_REPLAY_SOURCES replay_test.cpp)
+foreach(target IN LISTS MIEN_FUZZ_TARGETS)
+  list(APPEND MIEN_FUZZ_REPLAY_SOURCES targets/${target}_fuzz.cpp)
+endforeach()
+set(MIEN_FUZZ_REPLAY_LIBS mien_compiler mien_dictionary)
+if(MIEN_BUILD_RUNTIME)
+  foreach(target IN LISTS MIEN_FUZZ_RUNTIME_TARGETS)
+    list(APPEND MIEN_FUZZ_REPLAY_SOURCES targets/${target}_fuzz.cpp)
+  endforeach()
+  list(APPEND MIEN_FUZZ_REPLAY_LIBS mien_runtime)
+endif()
+add_executable(fuzz_replay ${MIEN_FUZZ_REPLAY_SOURCES})
+target_include_directories(fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fuzz_replay PRIVATE ${MIEN_FUZZ_REPLAY_LIBS} GTest::gtest GTest::gtest_main)
+target_compile_definitions(fuzz_replay PRIVATE MIEN_FUZZ_REPLAY=1
+  MIEN_FUZZ_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib"
+  MIEN_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_options(fuzz_replay PRIVATE ${MIEN_WARNINGS})
+add_test(NAME fuzz_replay COMMAND fuzz_replay --gtest_filter=FuzzReplay.*)
+set_tests_properties(fuzz_replay PROPERTIES TIMEOUT 120 LABELS "fuzz")
+# Inputs of reported, unfixed findings (open/): red until the fix lands, then moved to regressions/.
+add_test(NAME fuzz_open_findings COMMAND fuzz_replay --gtest_filter=OpenFindings.*)
+set_tests_properties(fuzz_open_findings PROPERTIES TIMEOUT 60 LABELS "fuzz;open-finding")
