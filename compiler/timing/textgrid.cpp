@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "compiler/timing/timing_internal.h"
 
@@ -195,22 +196,23 @@ class TextGridParser {
       kept_fallback = kept_fallback || tier.intervals;
       double last_xmax = 0;
       for (size_t i = 0; i < count; ++i) {
-        std::string item = (tier.intervals ? "interval " : "point ") + std::to_string(i + 1) + " of " + which;
+        // Descriptions are built only for a message: a large file has millions of intervals.
+        auto item = [&] { return (tier.intervals ? "interval " : "point ") + std::to_string(i + 1) + " of " + which; };
         Interval in;
         Token first;
-        if (!Time("the " + std::string(tier.intervals ? "xmin" : "time") + " of " + item, in.xmin, first))
+        if (!Time([&] { return std::string(tier.intervals ? "the xmin of " : "the time of ") + item(); }, in.xmin, first))
           return false;
         in.offset = first.offset;
         in.xmax = in.xmin;
-        if (tier.intervals && !Time("the xmax of " + item, in.xmax, t)) return false;
-        if (!Expect(Token::String, "the text of " + item, t)) return false;
+        if (tier.intervals && !Time([&] { return "the xmax of " + item(); }, in.xmax, t)) return false;
+        if (!Expect(Token::String, [&] { return "the text of " + item(); }, t)) return false;
         in.text = std::move(t.text);
         if (tier.intervals && in.xmin > in.xmax)
           return ctx_.Fail(first.offset, first.length,
-                           item + ": xmin " + FormatTime(in.xmin) + " is greater than xmax " + FormatTime(in.xmax));
+                           item() + ": xmin " + FormatTime(in.xmin) + " is greater than xmax " + FormatTime(in.xmax));
         if (i > 0 && in.xmin < last_xmax - 1e-9)
           return ctx_.Fail(first.offset, first.length,
-                           item + " starts at " + FormatTime(in.xmin) + ", before the previous one ends at " +
+                           item() + " starts at " + FormatTime(in.xmin) + ", before the previous one ends at " +
                                FormatTime(last_xmax));
         last_xmax = in.xmax;
         // Only tiers that may be chosen keep their words: phones and point tiers are validated
@@ -229,21 +231,31 @@ class TextGridParser {
   }
 
  private:
-  bool Expect(Token::Type type, const std::string& what, Token& t) {
+  static std::string Text(const std::string& what) { return what; }
+  static std::string Text(const char* what) { return what; }
+  template <typename F, typename = decltype(std::declval<F>()())>
+  static std::string Text(const F& what) {
+    return what();
+  }
+
+  // `what` names the expected value: a string, or a callable making it.
+  template <typename What>
+  bool Expect(Token::Type type, const What& what, Token& t) {
     if (!lexer_.Next(t)) return false;
     if (t.type == Token::End)
-      return ctx_.Fail(t.offset, 0, "the TextGrid ends early (truncated file?): expected " + what);
+      return ctx_.Fail(t.offset, 0, "the TextGrid ends early (truncated file?): expected " + Text(what));
     if (t.type != type) {
       std::string found = t.type == Token::String ? "the string \"" + t.text + "\"" : "'" + t.text + "'";
-      return ctx_.Fail(t.offset, t.length, "expected " + what + ", found " + found);
+      return ctx_.Fail(t.offset, t.length, "expected " + Text(what) + ", found " + found);
     }
     return true;
   }
 
-  bool Time(const std::string& what, double& value, Token& t) {
+  template <typename What>
+  bool Time(const What& what, double& value, Token& t) {
     if (!Expect(Token::Number, what, t)) return false;
     if (!std::isfinite(t.number))
-      return ctx_.Fail(t.offset, t.length, what + " is not a finite number ('" + t.text + "')");
+      return ctx_.Fail(t.offset, t.length, Text(what) + " is not a finite number ('" + t.text + "')");
     value = t.number;
     return true;
   }

@@ -89,14 +89,16 @@ TEST(TimingFile, DecodeTimingBytes) {
 }
 
 TEST(TimingFile, WordLimit) {
-  // kMaxTimingWords + 1 one-word cues would be a large text; a cue of many words hits the same
-  // check, so build one SRT cue with the limit plus one words.
-  std::string text = "1\n00:00:00,000 --> 99:00:00,000\n";
-  text.reserve(text.size() + 2 * (kMaxTimingWords + 1));
-  for (size_t i = 0; i <= kMaxTimingWords; ++i) text += "a ";
-  auto p = ParseText("big.srt", text);
+  // A short-form TextGrid with one word more than the limit (zero-length intervals are valid).
+  const size_t n = kMaxTimingWords + 1;
+  std::string text = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0 1 <exists> 1\n"
+                     "\"IntervalTier\" \"words\" 0 1 " + std::to_string(n) + "\n";
+  size_t header_lines = 4;
+  text.reserve(text.size() + 8 * n);
+  for (size_t i = 0; i < n; ++i) text += "0 0 \"a\"\n";
+  auto p = ParseText("big.TextGrid", text);
   EXPECT_FALSE(p->ok);
-  EXPECT_EQ(p->Error(), "3:1: the timing file has more than 1000000 words (the limit) [E0401]");
+  EXPECT_EQ(p->Error(), std::to_string(header_lines + n) + ":1: the timing file has more than 1000000 words (the limit) [E0401]");
 }
 
 }  // namespace
@@ -127,7 +129,9 @@ TEST(TimingFile, TruncatedAndCorruptedSamplesNeverCrash) {
       if (!p->ok) ++failures;
       ASSERT_EQ(p->ok, !p->diagnostics.has_errors()) << name << ": " << p->Error();
       for (const TimedWord& w : p->file.words) {
-        if (IsTimed(w)) ASSERT_LE(w.start, w.end) << name;
+        if (IsTimed(w)) {
+          ASSERT_LE(w.start, w.end) << name;
+        }
         ASSERT_FALSE(w.text.empty()) << name;
       }
     };
