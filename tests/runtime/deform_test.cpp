@@ -1,5 +1,6 @@
 #include "mien/runtime/deform.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "mien/runtime/forms.h"

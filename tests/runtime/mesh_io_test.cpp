@@ -34,7 +34,8 @@ TEST(MeshIo, ParsesPolygonsAndRelativeIndices) {
 TEST(MeshIo, RejectsNanWithLineAndColumn) {
   auto l = Parse("v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_FALSE(l->mesh);
-  EXPECT_EQ(testing::Text(l->diagnostics).substr(0, 58), "m.obj:2:5: error: coordinate 'nan' is not finite [E0802]\n");
+  std::string text = testing::Text(l->diagnostics);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "m.obj:2:5: error: coordinate 'nan' is not finite [E0802]");
 }
 
 TEST(MeshIo, RejectsOutOfRangeAndZeroIndices) {
@@ -64,8 +65,9 @@ TEST(MeshIo, MissingFile) {
   SourceManager sources;
   Diagnostics diagnostics(sources);
   EXPECT_FALSE(LoadObj("/nonexistent/face.obj", sources, diagnostics));
-  EXPECT_EQ(testing::Text(diagnostics).substr(0, 80),
-            "/nonexistent/face.obj: error: cannot open '/nonexistent/face.obj': No such file o");
+  std::string text = testing::Text(diagnostics);
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "/nonexistent/face.obj: error: cannot open '/nonexistent/face.obj': No such file or directory [E0001]");
 }
 
 TEST(MeshIo, ObjRoundTripIsExact) {

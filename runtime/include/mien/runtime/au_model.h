@@ -24,8 +24,8 @@ struct Density {
   Eigen::Matrix3d B = Eigen::Matrix3d::Identity();
 };
 
-// Form (2) for large movements: a rotation by tau * max_angle about `axis` through `pivot`,
-// weighted per vertex by a smoothed step along `axis_of_falloff` (1 at `full_at`, 0 at `zero_at`).
+// Form (2) for large movements: a rotation by weight(v) * tau * max_angle about `axis` through
+// `pivot`, weight(v) a smoothed step along `falloff_direction` (1 at `full_at`, 0 at `zero_at`).
 struct Rotation {
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // Unit rotation axis.
@@ -33,6 +33,10 @@ struct Rotation {
   Eigen::Vector3d falloff_direction = -Eigen::Vector3d::UnitY();  // Unit; weight rises along it.
   double full_at = 0;  // Projection onto falloff_direction where the weight reaches 1.
   double zero_at = 0;  // Projection where the weight is 0.
+  // Optional region of influence (the jaw): the step is multiplied by min(1, phi(v)) with phi of
+  // form (5), so the rotating part can end along a closed curve (mouth corners, cheeks).
+  bool has_region = false;
+  Density region;
 };
 
 enum class AuForm { Linear, Rotation };
