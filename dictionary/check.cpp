@@ -37,7 +37,8 @@ class Checker {
   // Every name, emblem and alias must be unique, also ignoring case.
   void Names(const Expression& e) {
     auto claim = [&](const std::string& text, bool alias) {
-      std::string key = alias ? text : Fold(text);
+      // Aliases too are compared ignoring case: ":-P" and ":-p" on two entries confuse writers.
+      std::string key = (alias ? "\x01" : "") + Fold(text);
       auto [it, inserted] = seen_.emplace(key, Seen{&e, text});
       if (inserted) return;
       const Seen& first = it->second;
@@ -80,8 +81,9 @@ class Checker {
       for (size_t j = 0; j < i; ++j) {
         const AuSpec& b = e.aus[j];
         if (!SidesOverlap(a.laterality, b.laterality)) continue;
-        if (a.au == b.au && a.laterality == b.laterality) {
-          diagnostics_.Emit(DiagKind::DuplicateAu, at, fmt::format("'{}' lists AU{} twice", e.name, a.au));
+        if (a.au == b.au) {
+          diagnostics_.Emit(DiagKind::DuplicateAu, at, fmt::format("'{}' lists AU{} twice{}", e.name, a.au,
+                                                                   a.laterality == b.laterality ? "" : " (once on one side, once on both)"));
         } else if (dictionary_.Excludes(a.au, b.au)) {
           Diagnostic& d = diagnostics_.Emit(
               DiagKind::ExclusiveInEntry, at,

@@ -216,6 +216,19 @@ void AddExpression(const Directive& d, const std::string& module, Dictionary& di
     diagnostics.Emit(DiagKind::OverrideNothing, e.range,
                      fmt::format("'{}' is marked 'override' but no imported entry has that name", e.name));
   }
+  // Keys this entry takes over from other entries (a same-named entry is replaced, not shadowed).
+  auto shadow = [&](const std::string& key, const char* what) {
+    const Expression* other = dictionary.Lookup(key);
+    if (!other || Fold(other->name) == Fold(e.name)) return;
+    Diagnostic& diag = diagnostics.Emit(
+        DiagKind::ShadowedName, e.range,
+        fmt::format("{} '{}' of '{}' was '{}' (module {}); scripts now get '{}'", what, key, e.name, other->name,
+                    other->module, e.name));
+    diag.notes.push_back({other->range, fmt::format("'{}' is defined here", other->name)});
+  };
+  if (!existing) shadow(e.name, "the name");
+  for (const std::string& emblem : e.emblems) shadow(emblem, "emblem");
+  for (const std::string& alias : e.aliases) shadow(alias, "alias");
   dictionary.Add(std::move(e));
 }
 

@@ -86,10 +86,11 @@ int Dictionary::Add(Expression entry) {
 
 void Dictionary::Index(int index) {
   const Expression& e = entries_[static_cast<size_t>(index)];
-  // First writer wins for a key shared by two entries; `dict check` reports the clash.
-  by_key_.emplace(Fold(e.name), index);
-  for (const std::string& emblem : e.emblems) by_key_.emplace(Fold(emblem), index);
-  for (const std::string& alias : e.aliases) by_key_.emplace(alias, index);
+  // The later definition wins a key shared by two entries, so a user's module can take over an
+  // emblem of the stdlib; the definitions pass warns (W0210) and `dict check` reports the clash.
+  by_key_[Fold(e.name)] = index;
+  for (const std::string& emblem : e.emblems) by_key_[Fold(emblem)] = index;
+  for (const std::string& alias : e.aliases) by_key_[alias] = index;
 }
 
 void Dictionary::AddAu(AuInfo info) { aus_[info.au] = std::move(info); }

@@ -66,7 +66,8 @@ double DefaultMaxHold(const std::string& category);
 // The catalogue plus the entries, indexed for lookup.
 class Dictionary {
  public:
-  // Adds or replaces (override) an entry; keeps the index current. Returns its index.
+  // Adds or replaces (override) an entry; keeps the index current, the new entry taking over
+  // names, emblems and aliases it shares with earlier ones. Returns its index.
   int Add(Expression entry);
   void AddAu(AuInfo info);
 

@@ -232,7 +232,10 @@ bool ImportDictionaryJson(FileId file, Diagnostics& diagnostics, Dictionary& dic
       e.range = start;
       staged.Add(std::move(e));
     }
-    for (const std::string& m : Strings(doc, "modules", "document")) staged.modules().push_back(m);
+    for (const std::string& m : Strings(doc, "modules", "document")) {
+      auto& list = staged.modules();
+      if (std::find(list.begin(), list.end(), m) == list.end()) list.push_back(m);
+    }
     dictionary = std::move(staged);
   } catch (const JsonError& e) {
     diagnostics.Emit(DiagKind::BadDictionaryJson, start, e.message);

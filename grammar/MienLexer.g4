@@ -7,7 +7,8 @@ PRAGMA     : '#' [ \t]* 'mien:' ~[\r\n]* -> channel(2) ;  // "# mien: ignore COD
 COMMENT    : '#' ~[\r\n]* -> channel(HIDDEN) ;
 WS         : [ \t\u00A0\uFEFF]+ -> channel(HIDDEN) ;
 NEWLINE    : '\r'? '\n' | '\r' ;
-AT         : '@' -> pushMode(DIRECTIVE) ;
+// A directive starts at the beginning of a line; '@' elsewhere is text (mail@example.com).
+AT         : {getCharPositionInLine() == 0}? '@' -> pushMode(DIRECTIVE) ;
 LBRACK     : '[' -> pushMode(EMBLEM) ;
 LBRACE     : '{' -> pushMode(EMBLEM) ;
 RBRACE     : '}' ;

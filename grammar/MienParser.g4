@@ -15,7 +15,7 @@ span        : LBRACE emblemBody COLON spanItem* RBRACE ;
 spanItem    : textItem | NEWLINE | STRAY_RBRACK ;
 
 emblemBody  : emblemRef (PLUS emblemRef)* modifier* ;
-emblemRef   : IDENT | AU_REF | STRING ;
+emblemRef   : IDENT | AU_REF | STRING | NUMBER ;
 modifier    : IDENT EQ value | value ;
 value       : NUMBER | PERCENT | DURATION | IDENT | STRING | AU_REF ;
 

@@ -32,6 +32,12 @@ const DiagKindInfo* FindDiagKind(const std::string& code_or_slug) {
   return nullptr;
 }
 
+bool IsRelaxable(const DiagKindInfo& info) {
+  if (info.default_severity != Severity::Error) return true;
+  int family = (info.code[1] - '0') * 10 + (info.code[2] - '0');
+  return family == 5 || family == 6;
+}
+
 const char* SeverityName(Severity severity) {
   switch (severity) {
     case Severity::Ignored: return "ignored";

@@ -35,6 +35,10 @@ const std::vector<DiagKindInfo>& AllDiagKinds();
 // Looks a kind up by code or slug (case-insensitive); nullptr if there is none.
 const DiagKindInfo* FindDiagKind(const std::string& code_or_slug);
 const char* SeverityName(Severity severity);
+// Whether a kind may be lowered below error. Input errors (files, syntax, names, settings) make
+// the output meaningless, so only the grammar-of-expression rules (05xx) and dictionary checks
+// (06xx) can be relaxed; any kind can be raised.
+bool IsRelaxable(const DiagKindInfo& info);
 
 // A secondary location: the other party of a conflict, a definition, ...
 struct DiagNote {

@@ -28,17 +28,17 @@ const Explanation kExplanations[] = {
      "agreement vs disagreement) read as a contradiction or a glitch when they follow each other too "
      "closely. The distance is measured between the instances' starts, in seconds and in words; it "
      "warns when both are closer than the limits (@set opposing.seconds, default 2s; @set "
-     "opposing.words, default 3).",
-     "I am [happiness] so [sadness] sorry.",
+     "opposing.words, default 4).",
+     "I was [listening] but then [boredom] crept in.",
      "Put more text between them, or remove one; if the switch is intended (a sudden change of mood), "
      "silence the line with '# mien: ignore opposing-nearby'."},
     {DiagKind::Misplaced,
      "Some expressions belong to a position in the sentence or the turn (field 'placement'): question "
      "brows at the end of a question, a greeting at the start of a turn, a farewell at its end. Placed "
      "elsewhere they say something else (raised brows mid-sentence read as emphasis or surprise). "
-     "'question-end' means within the last two words of a sentence ending in '?'; 'sentence-end' and "
-     "'turn-end' within the last two words; 'sentence-start' and 'turn-start' at one of the first two "
-     "words.",
+     "'question-end' means at the last word of a sentence ending in '?' (or right after it); "
+     "'sentence-end' and 'turn-end' at the last word; 'sentence-start' and 'turn-start' at the first "
+     "word. '@set placement.words N' widens the window to N words.",
      "Is this [question_brows] the way to the station?",
      "Move the emblem to where the dictionary says it belongs, or use an expression with placement any."},
     {DiagKind::SplitsWord,
@@ -58,8 +58,8 @@ const Explanation kExplanations[] = {
      "blend rule (per-AU maximum, as in Greta) the weaker instance is hidden while the stronger lasts; "
      "with '@set blend sum' the sum is clipped at 1.0. Either way the result differs from what the "
      "script seems to ask for.",
-     "{happiness: What a [broad_smile] day.}",
-     "Lower one intensity (e.g. [broad_smile 40%]) or let the instances not overlap."},
+     "{happiness: What a [happiness_strong] day.}",
+     "Lower one intensity (e.g. [happiness_strong 40%]) or let the instances not overlap."},
     {DiagKind::UsuallyFollows,
      "The dictionary records co-occurrence habits ('follows'): relief usually follows fear or surprise, "
      "for example. When an instance appears without its usual predecessor on the same track within the "
@@ -70,7 +70,7 @@ const Explanation kExplanations[] = {
      "Antagonistic AUs (field 'antagonist' in the catalogue, e.g. AU12 lip corner puller vs AU15 "
      "depressor) can be combined, but together they partly cancel and the result is often a masked or "
      "ambiguous expression.",
-     "[smile + AU15] Really?",
+     "[smile] Really [sadness] now?",
      "Intended masking is fine; otherwise drop one of the two."},
     {DiagKind::UnknownEmblem,
      "Every emblem must name an entry of the nonverbal dictionary: its name, one of its emblems, or an "
@@ -80,7 +80,7 @@ const Explanation kExplanations[] = {
     {DiagKind::UnknownEmoticon,
      "Text that looks like an emoticon is looked up among the dictionary's aliases. When none matches it "
      "stays plain text, which is usually not what the writer meant.",
-     "Great :-S",
+     "Fine by me =/",
      "Use a declared alias (mien dict search), declare it with 'alias' in your own @expression, or escape "
      "it with a backslash."},
 };

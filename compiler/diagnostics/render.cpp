@@ -62,6 +62,24 @@ class TextRenderer {
     LineColumn begin = file.Locate(range.begin);
     LineColumn end = file.Locate(range.end);
     std::string_view line = file.Line(begin.line);
+    // A very long line (a minified JSON file) is cut to a window around the range.
+    constexpr int kWindow = 160;
+    int skipped = 0;
+    if (CodePoints(line) > kWindow) {
+      skipped = std::max(0, begin.column - 1 - kWindow / 4);
+      size_t from = 0;
+      for (int cp = 0; from < line.size() && cp < skipped; ++from) {
+        if ((static_cast<unsigned char>(line[from + 1 < line.size() ? from + 1 : from]) & 0xC0) != 0x80) ++cp;
+      }
+      size_t to = from;
+      for (int cp = 0; to < line.size() && cp < kWindow; ++to) {
+        if (to + 1 >= line.size() || (static_cast<unsigned char>(line[to + 1]) & 0xC0) != 0x80) ++cp;
+      }
+      line = line.substr(from, to - from);
+      begin.column -= skipped;
+      if (end.line == begin.line) end.column -= skipped;
+      end.column = std::min(end.column, CodePoints(line) + 1);
+    }
     int line_width = CodePoints(line);
     int last = end.line == begin.line ? end.column - 1 : line_width;  // last underlined column
     if (last < begin.column) last = begin.column;

@@ -80,9 +80,10 @@ std::vector<TimedWord> TimeWords(const Script& script, const ScriptSettings& set
     }
     if (alignment.missing.size() > 5) list += fmt::format(" and {} more", alignment.missing.size() - 5);
     diagnostics.Emit(DiagKind::TimingWordMissing, first->range,
-                     fmt::format("{} script word{} not found in {} ({}); their times are interpolated",
-                                 alignment.missing.size(), alignment.missing.size() == 1 ? " is" : "s are",
-                                 path.filename().string(), list));
+                     fmt::format("{} script word{} not found in {} ({}); {} interpolated", alignment.missing.size(),
+                                 alignment.missing.size() == 1 ? " is" : "s are",
+                                 path.filename().string(), list,
+                                 alignment.missing.size() == 1 ? "its time is" : "their times are"));
   }
   if (!alignment.extra.empty()) {
     diagnostics.Emit(DiagKind::TimingExtraWords, settings.timing_range.valid() ? settings.timing_range : SourceRange{},

@@ -13,7 +13,7 @@ void CheckHold(const RuleInput& input, Diagnostics& diagnostics) {
     if (hold <= limit + 1e-9) continue;
     diagnostics.Emit(DiagKind::HeldTooLong, inst.range,
                      fmt::format("'{}' is held at its apex for {:.2f}s; more than {:.2f}s looks frozen{}", NameOf(inst), hold,
-                                 limit, e ? fmt::format(" for a {} expression", e->category) : ""));
+                                 limit, e ? fmt::format(" (category {})", e->category) : ""));
   }
 }
 

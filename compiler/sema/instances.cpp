@@ -71,7 +71,7 @@ std::vector<Instance> MakeInstances(const BoundScript& bound, const std::vector<
       inst.range = use.form == EmblemUse::Form::Span ? use.span_range : use.range;
       Phases p = PhasesOf(item, be.modifiers);
       bool span = use.form == EmblemUse::Form::Span && use.first_word >= 0;
-      if (use.form == EmblemUse::Form::Span && use.first_word < 0) {
+      if (use.form == EmblemUse::Form::Span && use.first_word < 0 && !use.malformed) {
         diagnostics.Emit(DiagKind::EmptySpan, use.span_range, "this span covers no words; it is placed like a point emblem");
       }
       if (span) {

@@ -29,6 +29,12 @@ class Resolver {
         if (auto spec = RawAu(ref)) raw.raw.push_back(*spec);
         continue;
       }
+      if (ref.kind == Kind::Number) {
+        Diagnostic& d = diagnostics_.Emit(DiagKind::UnknownEmblem, ref.range,
+                                          fmt::format("'{}' is not an emblem; write AU{} for a raw Action Unit", ref.text, ref.text));
+        d.fix = FixIt{ref.range, "AU" + ref.text};
+        continue;
+      }
       if (const Expression* e = dictionary_.Lookup(ref.text)) {
         bound.items.push_back({e, {}, e->name});
         continue;

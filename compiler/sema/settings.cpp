@@ -26,7 +26,8 @@ class SettingsReader {
         diagnostics_.Emit(DiagKind::UnknownDirective, d.name_range, fmt::format("@{} is not allowed in a project file", n));
       return;
     }
-    if (d.after_dialogue) {
+    bool known = n == "fps" || n == "rate" || n == "timing" || n == "rule" || n == "set";
+    if (d.after_dialogue && known) {
       diagnostics_.Emit(DiagKind::LateDirective, d.name_range,
                         fmt::format("@{} comes after dialogue; header settings apply to the whole script, so put it "
                                     "at the top",
@@ -135,9 +136,7 @@ class SettingsReader {
                         fmt::format("unknown severity '{}'; use off, note, warning or error", s));
       return;
     }
-    int family = (info->code[1] - '0') * 10 + (info->code[2] - '0');
-    if (info->default_severity == Severity::Error && family != 5 && family != 6 && severity != Severity::Error) {
-      // Input errors (syntax, names, files) make the output meaningless; only rules can be relaxed.
+    if (severity != Severity::Error && !IsRelaxable(*info)) {
       diagnostics_.Emit(DiagKind::BadDirectiveValue, d.args[0].range,
                         fmt::format("{} ({}) is an input error and cannot be relaxed", info->code, info->slug));
       return;

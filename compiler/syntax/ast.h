@@ -64,6 +64,7 @@ struct EmblemUse {
   int last_word = -1;
   int depth = 0;           // Span nesting depth at this emblem (0 = top level).
   bool splits_word = false;  // Written inside a word, with no space on either side.
+  bool malformed = false;    // A syntax error cut it short (already reported).
 };
 
 // A "# mien: ignore CODE, CODE" comment.

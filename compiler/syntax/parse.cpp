@@ -105,25 +105,17 @@ std::string Friendly(std::string msg) {
   return out;
 }
 
-// Whether ANTLR's message names token `name` as a whole word ("RBRACK", not "STRAY_RBRACK").
-bool Mentions(const std::string& msg, const char* name) {
-  size_t len = std::strlen(name);
-  for (size_t at = msg.find(name); at != std::string::npos; at = msg.find(name, at + 1)) {
-    bool before = at == 0 || !(std::isalnum(static_cast<unsigned char>(msg[at - 1])) || msg[at - 1] == '_');
-    bool after = at + len >= msg.size() || !(std::isalnum(static_cast<unsigned char>(msg[at + len])) || msg[at + len] == '_');
-    if (before && after) return true;
-  }
-  return false;
-}
-
 // Turns syntax errors into diagnostics; counts those past the cap.
 class ErrorListener : public antlr4::BaseErrorListener {
  public:
   ErrorListener(FileId file, Diagnostics& diagnostics, const OffsetMap& offsets, int cap)
       : file_(file), diagnostics_(diagnostics), offsets_(offsets), cap_(cap) {}
 
-  void syntaxError(antlr4::Recognizer*, antlr4::Token* offending, size_t, size_t, const std::string& msg,
+  void syntaxError(antlr4::Recognizer* recognizer, antlr4::Token* offending, size_t, size_t, const std::string& msg,
                    std::exception_ptr) override {
+    antlr4::misc::IntervalSet expected;
+    if (auto* parser = dynamic_cast<antlr4::Parser*>(recognizer)) expected = parser->getExpectedTokens();
+    auto expects = [&](size_t token) { return expected.contains(token); };
     SourceRange range{file_, 0, 0};
     DiagKind kind = DiagKind::SyntaxError;
     std::string message = Friendly(msg);
@@ -137,16 +129,16 @@ class ErrorListener : public antlr4::BaseErrorListener {
       }
       size_t type = offending->getType();
       bool at_end = type == MienLexer::NEWLINE || type == antlr4::Token::EOF;
-      if (type == antlr4::Token::EOF && Mentions(msg, "RBRACE")) {
+      if (type == antlr4::Token::EOF && expects(MienLexer::RBRACE)) {
         kind = DiagKind::UnclosedEmblem;
         message = "the span is not closed: '}' expected before the end of the file";
-      } else if (type == antlr4::Token::EOF && Mentions(msg, "RCURLY")) {
+      } else if (type == antlr4::Token::EOF && expects(MienLexer::RCURLY)) {
         kind = DiagKind::UnclosedEmblem;
         message = "the definition block is not closed: '}' expected before the end of the file";
-      } else if (at_end && Mentions(msg, "RBRACK")) {
+      } else if (at_end && expects(MienLexer::RBRACK)) {
         kind = DiagKind::UnclosedEmblem;
         message = "the emblem is not closed: ']' expected before the end of the line";
-      } else if (at_end && Mentions(msg, "COLON")) {
+      } else if (at_end && expects(MienLexer::COLON)) {
         kind = DiagKind::UnclosedEmblem;
         message = "the span's head is not closed: ':' expected after the emblem";
       }
@@ -203,7 +195,7 @@ class AstBuilder {
       } else if (auto* t = element->textItem()) {
         TextItem(t, /*top_level=*/true);
       } else if (element->NEWLINE()) {
-        Newline();
+        Newline(element->NEWLINE()->getSymbol());
       } else if (auto* s = element->stray()) {
         Stray(s->getStart());
       }
@@ -267,7 +259,14 @@ class AstBuilder {
     line_has_content_ = false;  // The directive consumed its line's end.
   }
 
-  void Newline() {
+  void Newline(antlr4::Token* newline) {
+    // A line holding only a comment is not a blank line: it must not end the turn.
+    size_t index = newline->getTokenIndex();
+    for (size_t i = index; i-- > 0;) {
+      size_t type = tokens_.get(i)->getType();
+      if (type == MienLexer::COMMENT || type == MienLexer::PRAGMA) line_has_content_ = true;
+      if (type != MienLexer::WS) break;
+    }
     if (!line_has_content_ && saw_text_in_turn_) blank_pending_ = true;
     line_has_content_ = false;
   }
@@ -361,15 +360,21 @@ class AstBuilder {
       Word(token);
     } else if (ctx->PUNCT()) {
       std::string p = token->getText();
-      if (IsPausePunct(p)) {
+      if (IsPausePunct(p) && !(p == "." && AfterAbbreviation(token->getTokenIndex()))) {
         SpeechToken pause;
         pause.kind = SpeechToken::Kind::Pause;
         pause.text = p;
         pause.range = RangeOf(token, token);
         script_.speech.push_back(std::move(pause));
+        // "so [question_brows]?": a point before the end of its sentence belongs to that sentence,
+        // not to the first word of the next one.
+        if (p == "." || p == "!" || p == "?" || p == "\u2026") pending_points_.clear();
       }
       script_.has_dialogue = true;
     } else if (ctx->ESCAPE()) {
+      script_.has_dialogue = true;
+    } else if (ctx->EMOTICON() && IsWordToken(token->getTokenIndex(), -1)) {
+      // "note:(1)" or "x:D": glued to a word it is punctuation, not a face.
       script_.has_dialogue = true;
     } else if (ctx->EMOTICON()) {
       StartTurnIfBlank();
@@ -385,6 +390,7 @@ class AstBuilder {
       use.form = EmblemUse::Form::Point;
       use.range = RangeOf(point);
       Body(point->emblemBody(), use);
+      use.malformed = point->RBRACK() == nullptr;
       use.splits_word = IsWordToken(point->getStart()->getTokenIndex(), -1) &&
                         point->RBRACK() && IsWordToken(point->RBRACK()->getSymbol()->getTokenIndex(), +1);
       Attach(std::move(use), true);
@@ -396,11 +402,12 @@ class AstBuilder {
       use.range = RangeOf(span->LBRACE()->getSymbol(), span->COLON() ? span->COLON()->getSymbol() : span->getStart());
       use.span_range = RangeOf(span);
       Body(span->emblemBody(), use);
+      use.malformed = span->COLON() == nullptr || span->RBRACE() == nullptr;
       int index = Attach(std::move(use), false);
       open_spans_.push_back(index);
       for (auto* item : span->spanItem()) {
         if (auto* t = item->textItem()) TextItem(t, false);
-        else if (item->NEWLINE()) Newline();
+        else if (item->NEWLINE()) Newline(item->NEWLINE()->getSymbol());
         else if (item->STRAY_RBRACK()) Stray(item->getStart());
       }
       open_spans_.pop_back();
@@ -408,6 +415,18 @@ class AstBuilder {
     }
     if (top_level) line_has_content_ = true;
     else line_has_content_ = true;
+  }
+
+  // Is the token before `index` a word like "e.g", "Mr" or "etc" that owns the dot that follows it?
+  bool AfterAbbreviation(size_t index) const {
+    if (index == 0 || !IsWordToken(index, -1)) return false;
+    std::string word = tokens_.get(index - 1)->getText();
+    for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    static const char* kAbbreviations[] = {"e.g", "i.e", "etc", "mr", "mrs", "ms", "dr", "prof", "vs", "cf", "st", "approx"};
+    for (const char* a : kAbbreviations) {
+      if (word == a) return true;
+    }
+    return false;
   }
 
   // Is the token next to `index` (direction -1 before, +1 after, any channel) a word?

@@ -97,9 +97,10 @@ TEST(Check, FindsEveryKindOfProblem) {
 }
 )");
   EXPECT_EQ(b->Codes(),
-            // a: intensity, exclusive 26/27, unknown AU99, side on sideless 26, missing relation;
-            // (L26 collides with AU27 as well); b: case-duplicate of 'same', no AUs, no usage; c: case duplicate of 'Other', duplicate AU.
-            "E0604 E0605 E0202 W0209 E0605 E0606 E0602 E0603 W0607 E0602 W0609");
+            // a: intensity, exclusive 26/27, unknown AU99, side on sideless 26, L26 repeats AU26 and
+            // collides with AU27 too, missing relation; b: takes over 'same' (W0210) which differs only
+            // in case (E0602), no AUs, no usage; c: the same for 'Other', then a duplicate AU.
+            "E0604 E0605 E0202 W0209 W0609 E0605 E0606 W0210 E0602 E0603 W0607 W0210 E0602 W0609");
 }
 
 TEST(Check, StdlibIsClean) {

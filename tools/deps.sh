@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Mien needs, only those that are missing. Sourced by quickstart.sh
+# and test.sh; safe to run again.
+set -euo pipefail
+
+MIEN_PACKAGES=(
+  cmake ninja-build g++ pkg-config
+  antlr4 libantlr4-runtime-dev        # grammar tool and C++ runtime
+  libfmt-dev nlohmann-json3-dev libeigen3-dev libcli11-dev
+  googletest libgtest-dev libbenchmark-dev
+  zlib1g-dev                          # reads the gzip-compressed face shapes
+  python3-scipy                       # benchmark baseline (scipy's Nelder-Mead)
+)
+if [ -n "${MIEN_EXTRA_PACKAGES:-}" ]; then
+  read -r -a extra <<<"$MIEN_EXTRA_PACKAGES"
+  MIEN_PACKAGES+=("${extra[@]}")
+fi
+
+missing=()
+for p in "${MIEN_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "mien: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

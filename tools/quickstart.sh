@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The main job on the built-in defaults: install what is missing, build, compile a sample script
+# with the standard dictionary, and render it on the project's default face.
+#   ./tools/quickstart.sh [SCRIPT.mien]      (default: samples/hello.mien)
+# Output goes to out/: the timeline (JSON and CSV), an OBJ sequence and a PC2 point cache.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source tools/deps.sh
+
+script=${1:-samples/hello.mien}
+name=$(basename "$script" .mien)
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIEN_BUILD_TESTS=OFF -DMIEN_BUILD_BENCH=OFF >/dev/null
+cmake --build build --target mien -j"$(nproc)"
+mien=build/tools/mien/mien
+
+mkdir -p out
+echo "== mien lint $script"
+$mien lint "$script"
+echo "== mien compile $script -o out/$name.timeline.json"
+$mien compile "$script" -o "out/$name.timeline.json"
+$mien compile "$script" -o "out/$name.csv" --format csv
+echo "== mien render out/$name.timeline.json (default face) -> out/$name/ and out/$name.pc2"
+$mien render "out/$name.timeline.json" --obj-dir "out/$name" --pc2 "out/$name.pc2"
+echo "done: out/$name.timeline.json, out/$name.csv, out/$name/*.obj, out/$name.pc2"
