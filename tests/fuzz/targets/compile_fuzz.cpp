@@ -12,7 +12,7 @@ void FuzzCompile(std::string_view input) {
   SourceManager sources;
   Diagnostics diagnostics(sources);
   CompileOptions options;
-  options.search.stdlib_dir = fuzz::StdlibDir();
+  options.search.stdlib_dir = fuzz::SmallStdlibDir();
   options.find_project = false;
   // A fuzzed @timing names a file: keep it from reading anything outside a scratch name.
   CompileResult result = CompileText("/nonexistent/fuzz.mien", std::string(input), options, sources, diagnostics);

@@ -1,0 +1,29 @@
+# Limit tests (docs/limits.md): every input limit at its value and one past it, and fault
+# injection through the `mien` binary. ctest TIMEOUTs bound the time: an input at a limit must
+# be handled in seconds, not minutes.
+add_executable(limits_tests
+  parse_limits_test.cpp
+  json_limits_test.cpp
+  timing_limits_test.cpp
+  fault_injection_test.cpp)
+target_include_directories(limits_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(limits_tests PRIVATE mien_compiler mien_dictionary fmt::fmt GTest::gtest GTest::gtest_main)
+target_compile_definitions(limits_tests PRIVATE
+  MIEN_LIMITS_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib"
+  MIEN_LIMITS_MIEN_BIN="$<TARGET_FILE:mien>")
+target_compile_options(limits_tests PRIVATE ${MIEN_WARNINGS})
+add_dependencies(limits_tests mien)
+# One ctest per test so each gets its own TIMEOUT; open findings carry a label so a run can
+# leave them out (ctest -LE open-finding) until their fixes land.
+gtest_discover_tests(limits_tests TEST_FILTER "-*OpenFinding_*" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 60 LABELS limits)
+gtest_discover_tests(limits_tests TEST_FILTER "*OpenFinding_*" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 90 LABELS "limits;open-finding")
+
+add_executable(limits_alloc_tests alloc_failure_test.cpp)
+target_include_directories(limits_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(limits_alloc_tests PRIVATE mien_compiler GTest::gtest GTest::gtest_main)
+target_compile_definitions(limits_alloc_tests PRIVATE MIEN_LIMITS_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")
+target_compile_options(limits_alloc_tests PRIVATE ${MIEN_WARNINGS})
+add_test(NAME limits_alloc_tests COMMAND limits_alloc_tests)
+set_tests_properties(limits_alloc_tests PROPERTIES TIMEOUT 120 LABELS limits)

@@ -1,0 +1,108 @@
+// Limits of the JSON readers: the dictionary form (dictionary/json_io.cpp: depth 64, 100000
+// entries) and the timeline (compiler/timeline/timeline_json.cpp: depth 16).
+#include <gtest/gtest.h>
+
+#include "compiler/timeline/timeline_json.h"
+#include "dictionary/json_io.h"
+#include "tests/limits/limits_test_util.h"
+
+namespace mien::limits {
+namespace {
+
+// `levels` JSON containers, counting the outermost one: a document object whose member "x"
+// holds levels - 1 nested arrays.
+std::string DictionaryWithDepth(int levels) {
+  return R"({"format":"mien-dictionary","version":1,"expressions":[],"x":)" + Repeat("[", levels - 1) +
+         Repeat("]", levels - 1) + "}";
+}
+
+bool ImportText(InMemory& in, Dictionary& dictionary) { return ImportDictionaryJson(in.file, *in.diagnostics, dictionary); }
+
+TEST(DictionaryJsonLimits, SixtyFiveLevelsAreRead) {
+  // nlohmann's callback sees depth 64 for the innermost array (65 levels with the document).
+  InMemory in("deep.json", DictionaryWithDepth(65));
+  Dictionary dictionary;
+  EXPECT_TRUE(ImportText(in, dictionary)) << in.Messages();
+  EXPECT_EQ(in.Messages(), "");
+}
+
+TEST(DictionaryJsonLimits, SixtySixLevelsAreTooDeep) {
+  InMemory in("deep.json", DictionaryWithDepth(66));
+  Dictionary dictionary;
+  EXPECT_FALSE(ImportText(in, dictionary));
+  EXPECT_EQ(in.Messages(), "1:1 E0608 nesting deeper than 64 levels\n");
+}
+
+TEST(DictionaryJsonLimits, AMillionLevelsFailFast) {
+  // Copying or dumping this would overflow the stack (pitfalls.md); the reader never builds it.
+  InMemory in("deep.json", DictionaryWithDepth(1000000));
+  Dictionary dictionary;
+  EXPECT_FALSE(ImportText(in, dictionary));
+  EXPECT_EQ(in.Messages(), "1:1 E0608 nesting deeper than 64 levels\n");
+}
+
+std::string DictionaryWithEntries(size_t n) {
+  std::string text = R"({"format":"mien-dictionary","version":1,"expressions":[)";
+  text.reserve(text.size() + 20 * n);
+  for (size_t i = 0; i < n; ++i) text += fmt::format(R"({}{{"name":"e{}"}})", i ? "," : "", i);
+  return text + "]}";
+}
+
+TEST(DictionaryJsonLimits, AHundredThousandEntriesAreRead) {
+  InMemory in("many.json", DictionaryWithEntries(100000));
+  Dictionary dictionary;
+  EXPECT_TRUE(ImportText(in, dictionary)) << in.Messages();
+  EXPECT_EQ(dictionary.entries().size(), 100000u);
+  ASSERT_NE(dictionary.FindByName("e99999"), nullptr);
+}
+
+TEST(DictionaryJsonLimits, OneEntryMoreIsRefused) {
+  InMemory in("many.json", DictionaryWithEntries(100001));
+  Dictionary dictionary;
+  EXPECT_FALSE(ImportText(in, dictionary));
+  EXPECT_EQ(in.Messages(), "1:1 E0608 document.expressions has 100001 entries; the limit is 100000\n");
+  EXPECT_TRUE(dictionary.entries().empty());
+}
+
+// A timeline document whose track holds a member nested in `levels` - 1 arrays.
+std::string TimelineWithDepth(int levels) {
+  return R"({"format":"mien-timeline","version":1,"fps":10,"duration":0,"x":)" + Repeat("[", levels - 1) +
+         Repeat("]", levels - 1) + R"(,"tracks":[]})";
+}
+
+TEST(TimelineJsonLimits, SeventeenLevelsAreRead) {
+  Timeline timeline;
+  std::string error;
+  EXPECT_TRUE(TimelineFromJson(TimelineWithDepth(17), timeline, error)) << error;
+}
+
+TEST(TimelineJsonLimits, EighteenLevelsAreTooDeep) {
+  Timeline timeline;
+  std::string error;
+  EXPECT_FALSE(TimelineFromJson(TimelineWithDepth(18), timeline, error));
+  EXPECT_EQ(error, "not a timeline: nesting deeper than 16 levels");
+}
+
+TEST(TimelineJsonLimits, AMillionLevelsFailFast) {
+  Timeline timeline;
+  std::string error;
+  EXPECT_FALSE(TimelineFromJson(TimelineWithDepth(1000000), timeline, error));
+  EXPECT_EQ(error, "not a timeline: nesting deeper than 16 levels");
+}
+
+TEST(TimelineJsonLimits, FpsAndDurationBounds) {
+  auto doc = [](const std::string& fps, const std::string& duration) {
+    return R"({"format":"mien-timeline","version":1,"fps":)" + fps + R"(,"duration":)" + duration +
+           R"(,"tracks":[]})";
+  };
+  Timeline timeline;
+  std::string error;
+  EXPECT_TRUE(TimelineFromJson(doc("1000", "86400"), timeline, error)) << error;
+  EXPECT_FALSE(TimelineFromJson(doc("1000.001", "1"), timeline, error));
+  EXPECT_EQ(error, "timeline: 'fps' must be in (0, 1000]");
+  EXPECT_FALSE(TimelineFromJson(doc("10", "86400.01"), timeline, error));
+  EXPECT_EQ(error, "timeline: 'duration' must be in [0, 86400] seconds");
+}
+
+}  // namespace
+}  // namespace mien::limits

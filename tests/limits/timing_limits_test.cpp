@@ -1,0 +1,112 @@
+// Limits of the word-timing readers (compiler/timing/timing.h): 64 MiB per file, a million
+// words, four million TextGrid intervals, JSON nesting 64.
+#include <gtest/gtest.h>
+
+#include "compiler/timing/timing.h"
+#include "tests/limits/limits_test_util.h"
+
+namespace mien::limits {
+namespace {
+
+struct Read {
+  InMemory in;
+  WordTimingFile out;
+  bool ok = false;
+  Read(const std::string& path, std::string text) : in(path, std::move(text)) {
+    ok = ParseWordTimingText(in.file, *in.diagnostics, out);
+  }
+};
+
+// A WebVTT file of exactly `bytes` bytes: one cue with one word, then NOTE lines.
+std::string VttOfSize(size_t bytes) {
+  std::string text = "WEBVTT\n\n00:00:00.000 --> 00:00:01.000\nhello\n\nNOTE padding\n";
+  std::string line = std::string(1023, 'x') + "\n";
+  while (text.size() + line.size() <= bytes) text += line;
+  text += std::string(bytes - text.size(), 'x');
+  return text;
+}
+
+TEST(TimingLimits, SixtyFourMebibytesAreRead) {
+  Read r("big.vtt", VttOfSize(kMaxTimingFileBytes));
+  EXPECT_TRUE(r.ok) << r.in.Messages();
+  ASSERT_EQ(r.out.words.size(), 1u);
+  EXPECT_EQ(r.out.words[0].text, "hello");
+}
+
+TEST(TimingLimits, OneByteMoreIsTooLarge) {
+  Read r("big.vtt", VttOfSize(kMaxTimingFileBytes + 1));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.in.Messages(), "1:1 E0004 the timing file is 67108865 bytes; the limit is 67108864 (64 MiB)\n");
+}
+
+// One subtitle cue holding `n` one-letter words.
+std::string CueWithWords(size_t n) {
+  std::string text = "WEBVTT\n\n00:00:00.000 --> 01:00:00.000\n";
+  text += Repeat("a ", n);
+  return text + "\n";
+}
+
+TEST(TimingLimits, AMillionWordsAreRead) {
+  Read r("words.vtt", CueWithWords(kMaxTimingWords));
+  EXPECT_TRUE(r.ok) << r.in.Messages();
+  EXPECT_EQ(r.out.words.size(), kMaxTimingWords);
+}
+
+TEST(TimingLimits, OneWordMoreIsRefused) {
+  Read r("words.vtt", CueWithWords(kMaxTimingWords + 1));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.in.Count(DiagKind::TimingFileError), 1);
+  EXPECT_NE(r.in.Messages().find("E0401 the timing file has more than 1000000 words (the limit)"), std::string::npos)
+      << r.in.Messages();
+}
+
+std::string JsonWords(size_t n) {
+  std::string text = "[";
+  text.reserve(40 * n);
+  for (size_t i = 0; i < n; ++i) text += std::string(i ? "," : "") + R"({"word":"a","start":0,"end":0})";
+  return text + "]";
+}
+
+TEST(TimingLimits, JsonWordListAtAndPastTheWordLimit) {
+  Read at("words.json", JsonWords(kMaxTimingWords));
+  EXPECT_TRUE(at.ok) << at.in.Messages();
+  EXPECT_EQ(at.out.words.size(), kMaxTimingWords);
+  Read past("words.json", JsonWords(kMaxTimingWords + 1));
+  EXPECT_FALSE(past.ok);
+  EXPECT_NE(past.in.Messages().find("E0401 the timing file has more than 1000000 words (the limit)"), std::string::npos)
+      << past.in.Messages();
+}
+
+// A short-form TextGrid header declaring `count` intervals in its one tier, and no intervals.
+std::string TextGridDeclaring(size_t count) {
+  return "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0 1 <exists> 1\n\"IntervalTier\" \"words\" 0 1 " +
+         std::to_string(count) + "\n";
+}
+
+TEST(TimingLimits, TextGridIntervalCountIsCheckedBeforeReading) {
+  // At the limit the count is accepted (the file then ends early: a different error).
+  Read at("short.TextGrid", TextGridDeclaring(4 * kMaxTimingWords));
+  EXPECT_FALSE(at.ok);
+  EXPECT_EQ(at.in.Messages().find("intervals (the limit)"), std::string::npos) << at.in.Messages();
+  Read past("short.TextGrid", TextGridDeclaring(4 * kMaxTimingWords + 1));
+  EXPECT_FALSE(past.ok);
+  EXPECT_EQ(past.in.Messages(), "4:26 E0401 the TextGrid has more than 4000000 intervals (the limit)\n");
+}
+
+std::string JsonDepth(int levels) {
+  return R"({"words":[{"word":"a","start":0,"end":1}],"x":)" + Repeat("[", levels - 1) + Repeat("]", levels - 1) + "}";
+}
+
+TEST(TimingLimits, JsonNestingSixtyFourLevels) {
+  Read at("deep.json", JsonDepth(64));
+  EXPECT_TRUE(at.ok) << at.in.Messages();
+  Read past("deep.json", JsonDepth(65));
+  EXPECT_FALSE(past.ok);
+  EXPECT_NE(past.in.Messages().find("E0401 JSON nesting deeper than 64 levels"), std::string::npos) << past.in.Messages();
+  Read huge("deep.json", JsonDepth(1000000));
+  EXPECT_FALSE(huge.ok);
+  EXPECT_NE(huge.in.Messages().find("E0401 JSON nesting deeper than 64 levels"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mien::limits
