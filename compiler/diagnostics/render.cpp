@@ -80,6 +80,21 @@ class TextRenderer {
       if (end.line == begin.line) end.column -= skipped;
       end.column = std::min(end.column, CodePoints(line) + 1);
     }
+    // Bytes that are not UTF-8 would garble the terminal: show U+FFFD, one column each, as Locate counts them.
+    std::string shown;
+    for (size_t i = 0; i < line.size(); ++i) {
+      unsigned char c = static_cast<unsigned char>(line[i]);
+      size_t len = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
+      bool ok = len > 0 && i + len <= line.size();
+      for (size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(line[i + k]) & 0xC0) == 0x80;
+      if (!ok) {
+        shown += "\xEF\xBF\xBD";
+        continue;
+      }
+      shown.append(line.substr(i, len));
+      i += len - 1;
+    }
+    line = shown;
     int line_width = CodePoints(line);
     int last = end.line == begin.line ? end.column - 1 : line_width;  // last underlined column
     if (last < begin.column) last = begin.column;

@@ -47,7 +47,8 @@ class Resolver {
       }
       bound.items.push_back(std::move(raw));
     }
-    bound.modifiers = Modifiers(use);
+    // A syntax error cut this emblem short; its modifiers are likely the text that followed.
+    if (!use.malformed) bound.modifiers = Modifiers(use);
     return bound;
   }
 

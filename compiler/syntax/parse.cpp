@@ -138,9 +138,9 @@ class ErrorListener : public antlr4::BaseErrorListener {
       } else if (at_end && expects(MienLexer::RBRACK)) {
         kind = DiagKind::UnclosedEmblem;
         message = "the emblem is not closed: ']' expected before the end of the line";
-      } else if (at_end && expects(MienLexer::COLON)) {
+      } else if (expects(MienLexer::COLON) && !expects(MienLexer::RBRACK)) {
         kind = DiagKind::UnclosedEmblem;
-        message = "the span's head is not closed: ':' expected after the emblem";
+        message = "the span's head is not closed: ':' expected between the emblem and the words it covers";
       }
     }
     if (++count_ > cap_) return;
@@ -390,7 +390,7 @@ class AstBuilder {
       use.form = EmblemUse::Form::Point;
       use.range = RangeOf(point);
       Body(point->emblemBody(), use);
-      use.malformed = point->RBRACK() == nullptr;
+      use.malformed = Missing(point->RBRACK());
       use.splits_word = IsWordToken(point->getStart()->getTokenIndex(), -1) &&
                         point->RBRACK() && IsWordToken(point->RBRACK()->getSymbol()->getTokenIndex(), +1);
       Attach(std::move(use), true);
@@ -402,7 +402,7 @@ class AstBuilder {
       use.range = RangeOf(span->LBRACE()->getSymbol(), span->COLON() ? span->COLON()->getSymbol() : span->getStart());
       use.span_range = RangeOf(span);
       Body(span->emblemBody(), use);
-      use.malformed = span->COLON() == nullptr || span->RBRACE() == nullptr;
+      use.malformed = Missing(span->COLON()) || Missing(span->RBRACE());
       int index = Attach(std::move(use), false);
       open_spans_.push_back(index);
       for (auto* item : span->spanItem()) {
@@ -415,6 +415,11 @@ class AstBuilder {
     }
     if (top_level) line_has_content_ = true;
     else line_has_content_ = true;
+  }
+
+  // Absent, or conjured by error recovery ("missing ']'"): such tokens have no position.
+  static bool Missing(antlr4::tree::TerminalNode* node) {
+    return node == nullptr || node->getSymbol()->getStartIndex() == static_cast<size_t>(-1);
   }
 
   // Is the token before `index` a word like "e.g", "Mr" or "etc" that owns the dot that follows it?
