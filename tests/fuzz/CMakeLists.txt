@@ -8,8 +8,10 @@
 #    `fuzz_replay` runs every target over its seeds (tests/fuzz/seeds/<target>/) and every
 #    input a fuzzer ever crashed on (tests/fuzz/regressions/<target>/), so findings stay fixed.
 set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json)
+# The runtime's loaders (built with -DMIEN_BUILD_RUNTIME=ON).
+set(MIEN_FUZZ_RUNTIME_TARGETS obj makehuman_target markers pc2 model)
 
-if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR)
   cmake_minimum_required(VERSION 3.20)
   project(MienFuzz LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 17)
@@ -56,15 +58,16 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   return()
 endif()
 
-# ---- inside the normal build: replay seeds and regressions through every target
-set(MIEN_FUZZ_REPLAY_SOURCES replay_test.cpp)
+# ---- inside the normal build: replay seeds and regressions through every target (paths from
+# CMAKE_CURRENT_LIST_DIR, so tests/limits/attach.cmake can include() this file too)
+set(MIEN_FUZZ_REPLAY_SOURCES ${CMAKE_CURRENT_LIST_DIR}/replay_test.cpp)
 foreach(target IN LISTS MIEN_FUZZ_TARGETS)
-  list(APPEND MIEN_FUZZ_REPLAY_SOURCES targets/${target}_fuzz.cpp)
+  list(APPEND MIEN_FUZZ_REPLAY_SOURCES ${CMAKE_CURRENT_LIST_DIR}/targets/${target}_fuzz.cpp)
 endforeach()
 set(MIEN_FUZZ_REPLAY_LIBS mien_compiler mien_dictionary)
 if(MIEN_BUILD_RUNTIME)
   foreach(target IN LISTS MIEN_FUZZ_RUNTIME_TARGETS)
-    list(APPEND MIEN_FUZZ_REPLAY_SOURCES targets/${target}_fuzz.cpp)
+    list(APPEND MIEN_FUZZ_REPLAY_SOURCES ${CMAKE_CURRENT_LIST_DIR}/targets/${target}_fuzz.cpp)
   endforeach()
   list(APPEND MIEN_FUZZ_REPLAY_LIBS mien_runtime)
 endif()
@@ -73,7 +76,7 @@ target_include_directories(fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fuzz_replay PRIVATE ${MIEN_FUZZ_REPLAY_LIBS} GTest::gtest GTest::gtest_main)
 target_compile_definitions(fuzz_replay PRIVATE MIEN_FUZZ_REPLAY=1
   MIEN_FUZZ_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib"
-  MIEN_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  MIEN_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_LIST_DIR}")
 target_compile_options(fuzz_replay PRIVATE ${MIEN_WARNINGS})
 add_test(NAME fuzz_replay COMMAND fuzz_replay --gtest_filter=FuzzReplay.*)
 set_tests_properties(fuzz_replay PROPERTIES TIMEOUT 120 LABELS "fuzz")

@@ -1,11 +1,16 @@
 # Limit tests (docs/limits.md): every input limit at its value and one past it, and fault
 # injection through the `mien` binary. ctest TIMEOUTs bound the time: an input at a limit must
-# be handled in seconds, not minutes.
+# be handled in seconds, not minutes. Paths are relative to this file, not to the current
+# source folder, so tests/limits/attach.cmake can include() it from the top-level folder.
 add_executable(limits_tests
-  parse_limits_test.cpp
-  json_limits_test.cpp
-  timing_limits_test.cpp
-  fault_injection_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/parse_limits_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/json_limits_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/timing_limits_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/fault_injection_test.cpp)
+if(MIEN_BUILD_RUNTIME)
+  target_sources(limits_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/runtime_limits_test.cpp)
+  target_link_libraries(limits_tests PRIVATE mien_runtime)
+endif()
 target_include_directories(limits_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(limits_tests PRIVATE mien_compiler mien_dictionary fmt::fmt GTest::gtest GTest::gtest_main)
 target_compile_definitions(limits_tests PRIVATE
@@ -20,7 +25,7 @@ gtest_discover_tests(limits_tests TEST_FILTER "-*OpenFinding_*" DISCOVERY_TIMEOU
 gtest_discover_tests(limits_tests TEST_FILTER "*OpenFinding_*" DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 90 LABELS "limits;open-finding")
 
-add_executable(limits_alloc_tests alloc_failure_test.cpp)
+add_executable(limits_alloc_tests ${CMAKE_CURRENT_LIST_DIR}/alloc_failure_test.cpp)
 target_include_directories(limits_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(limits_alloc_tests PRIVATE mien_compiler GTest::gtest GTest::gtest_main)
 target_compile_definitions(limits_alloc_tests PRIVATE MIEN_LIMITS_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")

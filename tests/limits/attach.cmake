@@ -1,7 +1,8 @@
 # Until tests/CMakeLists.txt adds tests/limits and tests/fuzz itself, tools/ci/sanitize.sh (and
-# anyone who wants them in a build) passes -DCMAKE_PROJECT_Mien_INCLUDE=<this file>: it runs at
-# the end of the top-level project() call and defers adding the two folders until the whole
-# top-level CMakeLists.txt has been read, so every library and variable exists by then.
+# anyone who wants them in a build) passes -DCMAKE_PROJECT_Mien_INCLUDE=<this file>. It runs at
+# the end of the top-level project() call and defers including the two CMakeLists.txt until the
+# whole top-level CMakeLists.txt has been read, so every library, option and sanitizer flag
+# exists by then (deferred code may not add_subdirectory(), hence include()).
 cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL _mien_attach_robustness_tests)
 function(_mien_attach_robustness_tests)
   if(NOT MIEN_BUILD_TESTS)
@@ -9,6 +10,6 @@ function(_mien_attach_robustness_tests)
   endif()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/limits ${CMAKE_BINARY_DIR}/robustness/limits)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/fuzz ${CMAKE_BINARY_DIR}/robustness/fuzz)
+  include(${PROJECT_SOURCE_DIR}/tests/limits/CMakeLists.txt)
+  include(${PROJECT_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
 endfunction()

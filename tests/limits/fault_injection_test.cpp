@@ -230,10 +230,13 @@ TEST_F(FaultInjection, OpenFinding_OutOfMemoryIsAnErrorNotAnAbort) {
   // (SIGABRT, 134) today because nothing catches it (tools/mien/main.cpp).
   Spit(script_, "@fps 200\nANNA: Hello [smile hold=20s] there, {sad: my old} friend.\n");
   int failed_cleanly = 0, ran_out = 0;
-  for (int kib : {40000, 60000, 80000, 100000, 130000, 170000, 220000}) {
+  // mien needs 10 to 15 MB of address space for this script (RelWithDebInfo); step through
+  // the range where it runs out. Below it the dynamic loader fails (exit 127): not ours.
+  for (int kib = 6000; kib <= 40000; kib += 1000) {
     Outcome o = Mien(Compile(dir_ / "out.json"), "ulimit -v " + std::to_string(kib) + ";");
     SCOPED_TRACE("ulimit -v " + std::to_string(kib));
     if (o.exit_code == 0) continue;
+    if (o.exit_code == 127 && o.err.find("error while loading shared libraries") != std::string::npos) continue;
     ++ran_out;
     EXPECT_LT(o.exit_code, 128) << "killed by signal " << o.exit_code - 128 << "\n" << o.err;
     if (o.exit_code == 1 && o.err.find("out of memory") != std::string::npos) ++failed_cleanly;
