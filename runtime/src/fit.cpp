@@ -215,27 +215,11 @@ DirectionField InitialDirection(const MeasuredPoints& points) {
 }
 
 double DensityObjective(const MeasuredPoints& points, const Eigen::VectorXd& x) {
-  PointArrays p(points);
-  return (p.length - internal::DensityValues(p, x.data())).square().sum();
+  return internal::DensityObjectiveBlocks(PointArrays(points), x.data());
 }
-
-namespace {
-
-double DirectionObjectiveArrays(const PointArrays& p, const double* v) {
-  Eigen::ArrayXd a, b, sa, ca, sb, cb;
-  internal::DirectionAngles(p, v, a, b);
-  internal::SinCos(a, sa, ca);
-  internal::SinCos(b, sb, cb);
-  return ((p.dx - p.length * ca * cb).square() + (p.dy - p.length * sb).square() + (p.dz - p.length * sa * cb).square())
-      .sqrt()
-      .sum();
-}
-
-}  // namespace
 
 double DirectionObjective(const MeasuredPoints& points, const Eigen::VectorXd& x) {
-  PointArrays p(points);
-  return DirectionObjectiveArrays(p, x.data());
+  return internal::DirectionObjectiveBlocks(PointArrays(points), x.data());
 }
 
 TwoStepStart MakeTwoStepStart(const MeasuredPoints& points) {
@@ -263,12 +247,12 @@ AuUnit FitLinearTwoStep(int au, Side side, const MeasuredPoints& points, const N
   const TwoStepStart start = MakeTwoStepStart(points);
   // Step 1: phi to the lengths (eq. 6).
   NelderMeadResult phi = minimiser.Minimize(
-      [&](const Eigen::VectorXd& x) { return (p.length - internal::DensityValues(p, x.data())).square().sum(); },
+      [&](const Eigen::VectorXd& x) { return internal::DensityObjectiveBlocks(p, x.data()); },
       start.phi0, start.phi_step);
 
   // Step 2: Psi to the directions, weighted by length (eq. 4).
   NelderMeadResult psi = minimiser.Minimize(
-      [&](const Eigen::VectorXd& x) { return DirectionObjectiveArrays(p, x.data()); }, start.psi0,
+      [&](const Eigen::VectorXd& x) { return internal::DirectionObjectiveBlocks(p, x.data()); }, start.psi0,
       start.psi_step);
 
   AuUnit unit;

@@ -68,11 +68,11 @@ void LinearResiduals(const PointArrays& p, const Eigen::VectorXd& x, Eigen::Vect
   internal::SinCos(a, sa, ca);
   internal::SinCos(b, sb, cb);
   Eigen::ArrayXd phi = internal::DensityValues(p, x.data() + 8);
-  const Eigen::Index n = p.size();
+  const Eigen::Index n = p.size();  // Residuals of the real points only, not the padding.
   Eigen::Map<Eigen::Array<double, 3, Eigen::Dynamic>> out(r.data(), 3, n);
-  out.row(0) = (phi * ca * cb - p.dx).transpose();
-  out.row(1) = (phi * sb - p.dy).transpose();
-  out.row(2) = (phi * sa * cb - p.dz).transpose();
+  out.row(0) = (phi * ca * cb - p.dx).head(n).transpose();
+  out.row(1) = (phi * sb - p.dy).head(n).transpose();
+  out.row(2) = (phi * sa * cb - p.dz).head(n).transpose();
 }
 
 // Rotation parameters: pivot (3), axis angles (2), angle (1), falloff angles (2), zero_at, full_at,

@@ -133,9 +133,10 @@ NelderMeadResult NelderMead::Minimize(const std::function<double(const Eigen::Ve
   best.x = x0;
   best.value = std::numeric_limits<double>::infinity();
   int used = 0;
+  Eigen::VectorXd start = x0;
   for (int run = 0; run <= options_.max_restarts && used < options_.max_evaluations; ++run) {
     SimplexRun simplex(f, options_, options_.max_evaluations - used);
-    NelderMeadResult r = simplex.Run(run == 0 ? x0 : best.x, steps);
+    NelderMeadResult r = simplex.Run(start, run == 0 ? steps : Eigen::VectorXd(options_.restart_scale * steps));
     used += r.evaluations;
     best.iterations += r.iterations;
     double previous = best.value;
@@ -145,10 +146,30 @@ NelderMeadResult NelderMead::Minimize(const std::function<double(const Eigen::Ve
     }
     best.converged = r.converged;
     best.restarts = run;
-    // A restart that no longer improves means the simplex had not collapsed early: stop.
-    double gain = previous - r.value;
-    if (run > 0 && !(gain > std::max(options_.f_tolerance * std::abs(previous), options_.f_absolute_tolerance)))
-      break;
+    if (!r.converged) break;  // Out of evaluations.
+    double tolerance = std::max(options_.f_tolerance * std::abs(previous), options_.f_absolute_tolerance);
+    if (run > 0 && !(previous - r.value > tolerance)) break;  // The restart found nothing better.
+    // A collapsed simplex can "converge" off the minimum. Probe +-h along every axis (2n calls,
+    // far cheaper than a blind restart); restart only from a probe that is lower.
+    bool lower = false;
+    Eigen::VectorXd probe = best.x;
+    for (Eigen::Index i = 0; i < probe.size() && !lower && used < options_.max_evaluations; ++i) {
+      for (double sign : {1.0, -1.0}) {
+        probe(i) = best.x(i) + sign * options_.probe_scale * steps(i);
+        double value = f(probe);
+        ++used;
+        if (value < best.value - std::max(options_.f_tolerance * std::abs(best.value), options_.f_absolute_tolerance)) {
+          lower = true;
+          break;
+        }
+      }
+      if (!lower) probe(i) = best.x(i);
+    }
+    if (!lower) break;
+    start = probe;
+    best.value = f(probe);
+    best.x = probe;
+    ++used;
   }
   best.evaluations = used;
   return best;

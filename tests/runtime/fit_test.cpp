@@ -155,3 +155,41 @@ TEST(Fit, SelectionIsReproducibleAndDisjoint) {
 
 }  // namespace
 }  // namespace mien::runtime
+
+// The fits' vectorised sin/cos (runtime/src/fit_internal.h) against the C library.
+#include "runtime/src/fit_internal.h"
+
+namespace mien::runtime {
+namespace {
+
+TEST(Fit, VectorisedSinCosMatchesTheCLibrary) {
+  Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(20001, -50, 50);
+  Eigen::ArrayXd s, c;
+  internal::SinCos(x, s, c);
+  // Cephes' polynomials: within a few ulps of sin/cos of 1.
+  EXPECT_LT((s - x.sin()).abs().maxCoeff(), 1e-15);
+  EXPECT_LT((c - x.cos()).abs().maxCoeff(), 1e-15);
+}
+
+TEST(Fit, PaddingAddsNothingToTheObjectives) {
+  MeasuredPoints points;
+  points.positions = Positions::Random(13, 3);  // Not a multiple of the block size.
+  points.displacements = Positions::Random(13, 3);
+  Eigen::VectorXd phi(10), psi(8);
+  phi << 0.7, 0.1, 0.2, 0.3, 0.1, 0.2, -0.1, 0.3, 0.1, 0.2;
+  psi << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8;
+  double e_phi = 0, e_psi = 0;
+  AuUnit unit;
+  unit.phi = UnpackDensity(phi);
+  unit.psi = UnpackDirection(psi);
+  for (Eigen::Index i = 0; i < 13; ++i) {
+    Eigen::Vector3d v = points.positions.row(i).transpose(), d = points.displacements.row(i).transpose();
+    e_phi += std::pow(d.norm() - EvaluateDensity(unit.phi, v), 2);
+    e_psi += (d - d.norm() * EvaluateDirection(unit.psi, v)).norm();
+  }
+  EXPECT_NEAR(DensityObjective(points, phi), e_phi, 1e-13);
+  EXPECT_NEAR(DirectionObjective(points, psi), e_psi, 1e-13);
+}
+
+}  // namespace
+}  // namespace mien::runtime

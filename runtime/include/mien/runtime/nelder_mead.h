@@ -17,9 +17,15 @@ struct NelderMeadOptions {
   double f_tolerance = 1e-12;           // Relative to |best value| ...
   double f_absolute_tolerance = 1e-14;  // ... or this, whichever is larger.
   int max_evaluations = 40000;  // Over all restarts.
-  // After convergence, restart from the best point with a fresh simplex of the initial size; stop
-  // when a restart improves the value by less than f_tolerance (relative) or after this many.
+  // After convergence, probe the best point at +-probe_scale * step along each axis; if a probe
+  // is lower, the simplex had collapsed early: restart from it with a fresh simplex (see
+  // restart_scale). Stop when a restart improves the value by less than the f tolerance, when
+  // no probe is lower, or after this many restarts.
   int max_restarts = 4;
+  double probe_scale = 1e-3;
+  // A restart's simplex is the initial one scaled by this: big enough to leave a collapsed
+  // simplex's subspace, small enough not to throw away the converged point's neighbourhood.
+  double restart_scale = 0.25;
 };
 
 struct NelderMeadResult {
