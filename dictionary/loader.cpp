@@ -33,16 +33,44 @@ std::string DefaultStdlibDir() {
   return MIEN_SOURCE_STDLIB_DIR;
 }
 
-bool ReadFile(const std::string& path, std::string& out) {
+ReadError ReadFileLimited(const std::string& path, std::string& out, size_t limit) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return false;
+  fs::file_status status = fs::status(path, ec);
+  if (ec || status.type() == fs::file_type::not_found) return ReadError::Missing;
+  if (status.type() == fs::file_type::directory) return ReadError::Directory;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return false;
-  out = buffer.str();
-  return true;
+  if (!in) return ReadError::Unopenable;
+  out.clear();
+  // Read in chunks up to the limit: never trust a size the file system reports (pipes, /dev/zero).
+  std::vector<char> chunk(1 << 16);
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    out.append(chunk.data(), static_cast<size_t>(in.gcount()));
+    if (out.size() > limit) {
+      out.clear();
+      return ReadError::TooLarge;
+    }
+  }
+  if (in.bad()) return ReadError::Failed;
+  return ReadError::None;
+}
+
+std::string ReadErrorText(ReadError error, size_t limit) {
+  switch (error) {
+    case ReadError::None: return "";
+    case ReadError::Missing: return "no such file";
+    case ReadError::Directory: return "it is a directory, not a file";
+    case ReadError::Unopenable: return "it cannot be opened (permissions?)";
+    case ReadError::TooLarge: return fmt::format("it is larger than the limit of {} MiB", limit >> 20);
+    case ReadError::Failed: return "reading it failed";
+  }
+  return "";
+}
+
+bool ReadFile(const std::string& path, std::string& out, std::string* error) {
+  ReadError e = ReadFileLimited(path, out);
+  if (e != ReadError::None && error) *error = ReadErrorText(e);
+  return e == ReadError::None;
 }
 
 namespace {
@@ -88,8 +116,9 @@ class Loader {
       return;
     }
     std::string text;
-    if (!ReadFile(path, text)) {
-      Diagnostic& d = diagnostics_.Emit(DiagKind::FileNotReadable, where, fmt::format("cannot read module file {}", path));
+    std::string why;
+    if (!ReadFile(path, text, &why)) {
+      Diagnostic& d = diagnostics_.Emit(DiagKind::FileNotReadable, where, fmt::format("cannot read module file {}: {}", path, why));
       if (!where.valid()) d.path = path;
       return;
     }

@@ -20,8 +20,16 @@ struct ModuleSearchPath {
 // else ../share/mien/stdlib next to the executable.
 std::string DefaultStdlibDir();
 
-// Reads a whole file into `out`; false if it cannot be read.
-bool ReadFile(const std::string& path, std::string& out);
+// Why a file could not be read.
+enum class ReadError { None, Missing, Directory, Unopenable, TooLarge, Failed };
+
+// Reads a whole file into `out`, at most `limit` bytes: a larger file, or an endless one such as
+// /dev/zero, is refused rather than read. Returns ReadError::None on success.
+ReadError ReadFileLimited(const std::string& path, std::string& out, size_t limit = 16u << 20);
+// "no such file", "it is a directory", "it is larger than the limit of 16 MiB", ...
+std::string ReadErrorText(ReadError error, size_t limit = 16u << 20);
+// ReadFileLimited with the default limit; on failure sets `error` (if given) to the reason.
+bool ReadFile(const std::string& path, std::string& out, std::string* error = nullptr);
 
 // What a dictionary build read, for depfiles and `mien dict` listings.
 struct LoadResult {

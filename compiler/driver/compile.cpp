@@ -33,8 +33,9 @@ std::string FindProjectFile(const std::string& script_path) {
 void ApplyProjectFile(const std::string& path, ScriptSettings& settings, SourceManager& sources, Diagnostics& diagnostics,
                       std::vector<std::string>& files_read) {
   std::string text;
-  if (!ReadFile(path, text)) {
-    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the project file");
+  std::string why;
+  if (!ReadFile(path, text, &why)) {
+    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the project file: " + why);
     return;
   }
   files_read.push_back(path);
@@ -141,8 +142,14 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
 CompileResult CompileFile(const std::string& path, const CompileOptions& options, SourceManager& sources,
                           Diagnostics& diagnostics) {
   std::string text;
-  if (!ReadFile(path, text)) {
-    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the script (no such file, or not readable)");
+  const size_t limit = ParseLimits{}.max_bytes;
+  ReadError error = ReadFileLimited(path, text, limit);
+  if (error == ReadError::TooLarge) {
+    diagnostics.EmitForPath(DiagKind::InputTooLarge, path, fmt::format("the script is larger than {} bytes, the limit", limit));
+    return {};
+  }
+  if (error != ReadError::None) {
+    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the script: " + ReadErrorText(error, limit));
     return {};
   }
   return CompileText(path, std::move(text), options, sources, diagnostics);

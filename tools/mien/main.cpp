@@ -1,5 +1,7 @@
 // The `mien` command: a thin dispatcher over one Command class per subcommand.
+#include <exception>
 #include <iostream>
+#include <new>
 
 #include "tools/mien/command.h"
 
@@ -40,5 +42,16 @@ int main(int argc, char** argv) {
     int code = app.exit(e);
     return code == 0 ? 0 : mien::cli::kExitUsage;
   }
-  return chosen ? chosen->Run() : mien::cli::kExitUsage;
+  if (!chosen) return mien::cli::kExitUsage;
+  // Passes report problems as diagnostics and never throw; what can still escape is running out
+  // of memory (or a library's exception on a path we did not foresee). Fail cleanly: outputs are
+  // written atomically, so no half-written file is left behind.
+  try {
+    return chosen->Run();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mien: error: out of memory\n";
+  } catch (const std::exception& e) {
+    std::cerr << "mien: error: internal error: " << e.what() << "\n";
+  }
+  return mien::cli::kExitInputError;
 }
