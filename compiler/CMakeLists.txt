@@ -1,8 +1,6 @@
 add_subdirectory(diagnostics)
 add_subdirectory(timeline)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/timing/CMakeLists.txt)
-  add_subdirectory(timing)
-endif()
+add_subdirectory(timing)
 
 # Front end: the only code that sees ANTLR.
 add_library(mien_syntax STATIC syntax/parse.cpp syntax/values.cpp)
@@ -21,3 +19,9 @@ target_include_directories(mien_compiler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien_compiler PUBLIC mien_dictionary mien_syntax mien_timing mien_timeline mien_diagnostics
   PRIVATE fmt::fmt)
 target_compile_options(mien_compiler PRIVATE ${MIEN_WARNINGS})
+
+foreach(part interop interop_greta)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

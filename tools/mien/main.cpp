@@ -27,6 +27,15 @@ int main(int argc, char** argv) {
       {"validate", "Score a fitted AU model against the real AU shapes", mien::cli::MakeValidateCommand()},
       {"render", "Deform a face mesh by a timeline: OBJ sequence and PC2 point cache", mien::cli::MakeRenderCommand()},
 #endif
+#ifdef MIEN_WITH_INTEROP
+      {"export", "Export a timeline to OpenFace CSV, BML, ARKit weights, Live Link Face CSV or glTF",
+       mien::cli::MakeExportCommand()},
+      {"diff", "Compare two timelines (or captures): per-AU error over time", mien::cli::MakeDiffCommand()},
+#endif
+#ifdef MIEN_WITH_GRETA
+      {"import-greta", "Convert a Greta face library (XML) to a Mien dictionary module",
+       mien::cli::MakeGretaImportCommand()},
+#endif
   };
   for (Entry& e : all) entries.push_back(std::move(e));
   mien::cli::Command* chosen = nullptr;
