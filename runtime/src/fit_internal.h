@@ -54,8 +54,11 @@ inline void SinCosBlock(const A& x, A& s, A& c) {
   A odd = q - 2.0 * (q * 0.5).floor();
   A swap_s = odd * pc + (1.0 - odd) * ps;  // odd is exactly 0 or 1: a branch-free select.
   A swap_c = odd * ps + (1.0 - odd) * pc;
-  A sin_sign = 1.0 - 2.0 * (q >= 2.0).template cast<double>();
-  A cos_sign = 1.0 - 2.0 * ((q - 1.5).abs() < 1.0).template cast<double>();  // q == 1 or 2.
+  // Signs by arithmetic (bool casts do not vectorise): sin < 0 in quadrants 2, 3; cos in 1, 2.
+  A sin_sign = 1.0 - 2.0 * (q * 0.5).floor();
+  A t = q + 1.0;
+  t = t - 4.0 * (t * 0.25).floor();
+  A cos_sign = 1.0 - 2.0 * (t * 0.5).floor();
   s = sin_sign * swap_s;
   c = cos_sign * swap_c;
 }

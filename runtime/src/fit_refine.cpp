@@ -1,8 +1,6 @@
 // Levenberg-Marquardt fits (kept apart: <unsupported/Eigen/LevenbergMarquardt> cannot share a
 // translation unit with <unsupported/Eigen/NonLinearOptimization>).
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -57,8 +55,7 @@ Eigen::VectorXd RunLm(ResidualFunctor& functor, Eigen::VectorXd x, int max_evalu
   lm.setGtol(0);
   // maxfev counts outer iterations' function calls only; our df() adds 2n each.
   lm.setMaxfev(std::max(10, max_evaluations / (2 * functor.inputs() + 1)));
-  auto status = lm.minimize(x);
-  if (std::getenv("MIEN_LM_DEBUG")) std::fprintf(stderr, "lm status %d iter %ld nfev %ld fnorm %g\n", int(status), long(lm.iterations()), long(lm.nfev()), double(lm.fnorm()));
+  lm.minimize(x);
   return x;
 }
 
@@ -175,7 +172,6 @@ AuUnit RefineLinear(const AuUnit& start, const MeasuredPoints& points, int max_e
   AuUnit refined = start;
   refined.psi = UnpackDirection(best.head(8));
   refined.phi = UnpackDensity(best.tail(10));
-  if (std::getenv("MIEN_LM_DEBUG")) std::fprintf(stderr, "refine mean %g -> %g\n", MeanFitError(start, points), MeanFitError(refined, points));
   // LM lowers the squared error; keep the start if the mean error (what is reported) got worse.
   if (!best.allFinite() || MeanFitError(refined, points) > MeanFitError(start, points)) return start;
   return refined;

@@ -166,9 +166,14 @@ TEST(Fit, VectorisedSinCosMatchesTheCLibrary) {
   Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(20001, -50, 50);
   Eigen::ArrayXd s, c;
   internal::SinCos(x, s, c);
-  // Cephes' polynomials: within a few ulps of sin/cos of 1.
-  EXPECT_LT((s - x.sin()).abs().maxCoeff(), 1e-15);
-  EXPECT_LT((c - x.cos()).abs().maxCoeff(), 1e-15);
+  // The reduction x - k pi/2 loses about |x| * eps (50 * 2.2e-16 = 1.1e-14 here); the polynomials
+  // add a few ulps. Near 0 the error must be at the ulp level.
+  EXPECT_LT((s - x.sin()).abs().maxCoeff(), 2e-14);
+  EXPECT_LT((c - x.cos()).abs().maxCoeff(), 2e-14);
+  Eigen::ArrayXd small = Eigen::ArrayXd::LinSpaced(2001, -1, 1);
+  internal::SinCos(small, s, c);
+  EXPECT_LT((s - small.sin()).abs().maxCoeff(), 4e-16);
+  EXPECT_LT((c - small.cos()).abs().maxCoeff(), 4e-16);
 }
 
 TEST(Fit, PaddingAddsNothingToTheObjectives) {

@@ -142,7 +142,7 @@ class RenderCommand : public Command {
       for (size_t u = 0; u < units.size(); ++u) {
         double value = 0;
         for (const Channel* c : drivers[u]) {
-          double v = static_cast<int>(c->samples.size()) == frames ? c->samples[static_cast<size_t>(f)] : EvaluateChannel(*c, t);
+          double v = static_cast<int>(c->samples.size()) == frames ? c->samples[static_cast<size_t>(f)] : EvaluateChannel(*c, t, timeline.blend);
           value = std::max(value, v);
         }
         tau[u] = std::isfinite(value) ? std::clamp(value, 0.0, 1.0) : 0.0;
