@@ -4,3 +4,9 @@ target_link_libraries(runtime_bench PRIVATE mien_runtime)
 target_compile_definitions(runtime_bench PRIVATE
   MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}"
   MIEN_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Compiler benchmarks (compile_bench.cpp): end-to-end compile vs the bare ANTLR parse.
+find_package(benchmark REQUIRED)
+add_executable(compile_bench compile_bench.cpp)
+target_link_libraries(compile_bench PRIVATE mien_compiler benchmark::benchmark)
+target_compile_definitions(compile_bench PRIVATE MIEN_BENCH_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")

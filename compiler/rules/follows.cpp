@@ -8,6 +8,7 @@ namespace mien::rules {
 void CheckUsuallyFollows(const RuleInput& input, Diagnostics& diagnostics) {
   const auto& instances = input.instances;
   for (const auto& track : ByTrack(instances)) {
+    double longest = LongestInstance(instances, track);
     for (size_t i = 0; i < track.size(); ++i) {
       const Instance& inst = instances[track[i]];
       const Expression* e = inst.item->entry;
@@ -15,6 +16,7 @@ void CheckUsuallyFollows(const RuleInput& input, Diagnostics& diagnostics) {
       bool found = false;
       for (size_t j = i; j-- > 0 && !found;) {
         const Instance& before = instances[track[j]];
+        if (inst.start - before.start > input.settings.follows_seconds + longest) break;
         if (inst.start - before.end > input.settings.follows_seconds) continue;
         if (!before.item->entry) continue;
         for (const std::string& name : e->follows) found |= Fold(name) == Fold(before.item->entry->name);

@@ -14,6 +14,8 @@ void CheckUsuallyFollows(const RuleInput& input, Diagnostics& diagnostics);   //
 
 // Instance indices of one track sorted by start time.
 std::vector<std::vector<size_t>> ByTrack(const std::vector<Instance>& instances);
+// The longest instance (end - start) among `track`'s: bounds how far back a look-back must go.
+double LongestInstance(const std::vector<Instance>& instances, const std::vector<size_t>& track);
 // "smile" or "AU1+AU2": how messages name an instance.
 const std::string& NameOf(const Instance& instance);
 // Whether two channel sides can collide (None collides with everything).

@@ -22,6 +22,12 @@ std::vector<std::vector<size_t>> ByTrack(const std::vector<Instance>& instances)
 
 const std::string& NameOf(const Instance& instance) { return instance.item->label; }
 
+double LongestInstance(const std::vector<Instance>& instances, const std::vector<size_t>& track) {
+  double longest = 0;
+  for (size_t i : track) longest = std::max(longest, instances[i].end - instances[i].start);
+  return longest;
+}
+
 bool SidesMeet(Side a, Side b) { return a == Side::None || b == Side::None || a == b; }
 
 }  // namespace rules

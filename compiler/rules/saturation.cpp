@@ -20,11 +20,13 @@ double ValueAt(const Instance& inst, const ChannelActivation& c, double t) {
 void CheckSaturation(const RuleInput& input, Diagnostics& diagnostics) {
   const auto& instances = input.instances;
   for (const auto& track : ByTrack(instances)) {
+    double longest = LongestInstance(instances, track);
     for (size_t i = 0; i < track.size(); ++i) {
       const Instance& later = instances[track[i]];
       bool reported = false;
       for (size_t j = i; j-- > 0 && !reported;) {
         const Instance& earlier = instances[track[j]];
+        if (later.start - earlier.start > longest) break;  // Sorted by start: nothing earlier overlaps.
         if (earlier.end <= later.start) continue;
         for (const ChannelActivation& a : later.channels) {
           for (const ChannelActivation& b : earlier.channels) {

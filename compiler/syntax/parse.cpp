@@ -539,6 +539,18 @@ bool WithinLimits(antlr4::CommonTokenStream& tokens, const OffsetMap& offsets, F
 
 }  // namespace
 
+size_t ParseTreeOnlyForBenchmark(const std::string& text) {
+  antlr4::ANTLRInputStream input(text);
+  MienLexer lexer(&input);
+  lexer.removeErrorListeners();
+  antlr4::CommonTokenStream tokens(&lexer);
+  tokens.fill();
+  MienParser parser(&tokens);
+  parser.removeErrorListeners();
+  parser.file();
+  return tokens.size();
+}
+
 Script Parse(FileId file_id, Diagnostics& diagnostics, const ParseLimits& limits) {
   Script script;
   script.file = file_id;

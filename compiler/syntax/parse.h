@@ -19,6 +19,10 @@ struct ParseLimits {
 // diagnostics and parsing recovers, so the Script holds everything that could be read.
 Script Parse(FileId file, Diagnostics& diagnostics, const ParseLimits& limits = {});
 
+// Runs only the ANTLR lexer and parser over `text` (no AST, no diagnostics) and returns the number
+// of tokens: the bare-parse baseline the compile benchmark compares the whole pipeline against.
+size_t ParseTreeOnlyForBenchmark(const std::string& text);
+
 // Returns the byte offset of the first invalid UTF-8 sequence in `text`, or npos if it is valid.
 size_t FindInvalidUtf8(std::string_view text);
 

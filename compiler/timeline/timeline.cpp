@@ -60,12 +60,22 @@ double EvaluateChannel(const Channel& channel, double t, Blend blend) {
 }
 
 void SampleTimeline(Timeline& timeline) {
-  int frames = timeline.frame_count();
+  const int frames = timeline.frame_count();
+  const double fps = timeline.fps;
   for (Track& track : timeline.tracks) {
     for (Channel& channel : track.channels) {
-      channel.samples.resize(static_cast<size_t>(frames));
-      for (int i = 0; i < frames; ++i) {
-        channel.samples[static_cast<size_t>(i)] = EvaluateChannel(channel, i / timeline.fps, timeline.blend);
+      // Each curve touches only the frames inside its keys, so a long script costs time in
+      // proportion to its curves' lengths, not to frames x curves.
+      channel.samples.assign(static_cast<size_t>(frames), 0.0);
+      for (const Curve& curve : channel.curves) {
+        if (curve.keys.empty()) continue;
+        int first = std::max(0, static_cast<int>(std::ceil(curve.keys.front().time * fps - 1e-9)));
+        int last = std::min(frames - 1, static_cast<int>(std::floor(curve.keys.back().time * fps + 1e-9)));
+        for (int i = first; i <= last; ++i) {
+          double v = EvaluateCurve(curve, i / fps);
+          double& s = channel.samples[static_cast<size_t>(i)];
+          s = timeline.blend == Blend::Max ? std::max(s, v) : std::min(1.0, s + v);
+        }
       }
     }
   }

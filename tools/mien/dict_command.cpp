@@ -20,8 +20,8 @@ std::string AuList(const Expression& e) {
     out += std::to_string(a.au);
     // Print the FACS letter when the intensity is one of A-E, else the number.
     int level = static_cast<int>(a.intensity * 5 + 0.5);
-    if (a.intensity < 1.0 && level >= 1 && std::abs(level / 5.0 - a.intensity) < 1e-9) out += static_cast<char>('A' + level - 1);
-    else if (a.intensity < 1.0) out += fmt::format("@{:g}", a.intensity);
+    if (level >= 1 && std::abs(level / 5.0 - a.intensity) < 1e-9) out += static_cast<char>('A' + level - 1);
+    else out += fmt::format("@{:g}", a.intensity);
   }
   return out;
 }

@@ -27,7 +27,14 @@ class LintCommand : public Command {
     for (const std::string& rule : rules_) {
       size_t eq = rule.find('=');
       std::string name = rule.substr(0, eq), severity = eq == std::string::npos ? "" : rule.substr(eq + 1);
-      if (!FindDiagKind(name) || (severity != "off" && severity != "note" && severity != "warning" && severity != "error")) {
+      const DiagKindInfo* info = FindDiagKind(name);
+      if (info && severity != "error" && !IsRelaxable(*info)) {
+        diagnostics.EmitForPath(DiagKind::BadDirectiveValue, "-W " + rule,
+                                std::string(info->code) + " (" + info->slug + ") is an input error and cannot be relaxed");
+        PrintDiagnostics(diagnostics, common_);
+        return kExitUsage;
+      }
+      if (!info || (severity != "off" && severity != "note" && severity != "warning" && severity != "error")) {
         diagnostics.EmitForPath(DiagKind::UnknownRule, "-W " + rule,
                                 "expected -W NAME=off|note|warning|error with a diagnostic code or name");
         PrintDiagnostics(diagnostics, common_);
