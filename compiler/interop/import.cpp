@@ -1,0 +1,62 @@
+#include "compiler/interop/import.h"
+
+#include <algorithm>
+
+#include "compiler/interop/livelink.h"
+#include "compiler/interop/openface.h"
+#include "compiler/timeline/timeline_json.h"
+
+namespace mien::interop {
+
+InputFormat DetectInputFormat(const std::string& text) {
+  size_t pos = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
+  if (pos == std::string::npos) return InputFormat::Unknown;
+  if (text[pos] == '{') return InputFormat::TimelineJson;
+  while (pos < text.size() && text[pos] == '#') {  // Skip comment lines.
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) return InputFormat::Unknown;
+    pos = text.find_first_not_of(" \t\r\n", nl);
+    if (pos == std::string::npos) return InputFormat::Unknown;
+  }
+  std::string header = text.substr(pos, text.find('\n', pos) - pos);
+  if (header.find("Timecode") != std::string::npos && header.find("BlendShapeCount") != std::string::npos)
+    return InputFormat::LiveLink;
+  if (header.find("timestamp") != std::string::npos && header.find("_r") != std::string::npos &&
+      header.find("AU") != std::string::npos)
+    return InputFormat::OpenFace;
+  return InputFormat::Unknown;
+}
+
+std::optional<Timeline> ImportAnyTimeline(FileId file, const ArkitMapping& mapping, Diagnostics& diagnostics) {
+  const SourceFile& source = diagnostics.sources().file(file);
+  switch (DetectInputFormat(source.text())) {
+    case InputFormat::TimelineJson: {
+      Timeline timeline;
+      std::string error;
+      if (!TimelineFromJson(source.text(), timeline, error)) {
+        diagnostics.EmitForPath(DiagKind::TimelineMalformed, source.path(), error);
+        return std::nullopt;
+      }
+      return timeline;
+    }
+    case InputFormat::OpenFace: return ImportOpenFaceCsv(file, diagnostics);
+    case InputFormat::LiveLink: return ImportLiveLinkCsv(file, mapping, diagnostics);
+    case InputFormat::Unknown: break;
+  }
+  diagnostics.EmitForPath(DiagKind::TimelineMalformed, source.path(),
+                          "not a timeline JSON, OpenFace CSV or Live Link Face CSV file");
+  return std::nullopt;
+}
+
+int FindTrack(const Timeline& timeline, const std::string& spec) {
+  if (spec.empty()) return timeline.tracks.empty() ? -1 : 0;
+  for (size_t i = 0; i < timeline.tracks.size(); ++i)
+    if (timeline.tracks[i].speaker == spec) return static_cast<int>(i);
+  if (spec.size() <= 6 && std::all_of(spec.begin(), spec.end(), ::isdigit)) {
+    int index = std::stoi(spec);
+    if (index < static_cast<int>(timeline.tracks.size())) return index;
+  }
+  return -1;
+}
+
+}  // namespace mien::interop

@@ -1,0 +1,27 @@
+// Reading any timeline-like file mien diff accepts: timeline JSON, OpenFace CSV, Live Link Face CSV.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "compiler/diagnostics/diagnostic.h"
+#include "compiler/interop/arkit_mapping.h"
+#include "compiler/timeline/timeline.h"
+
+namespace mien::interop {
+
+enum class InputFormat { TimelineJson, OpenFace, LiveLink, Unknown };
+
+// By content: a '{' first -> timeline JSON; a first non-comment line with "Timecode" and
+// "BlendShapeCount" -> Live Link Face; with "timestamp" and an "AU..._r" column -> OpenFace.
+InputFormat DetectInputFormat(const std::string& text);
+
+// Reads file `file` in whichever format DetectInputFormat finds (`mapping` is needed for Live
+// Link). Reports TimelineMalformed / InteropFileMalformed; nullopt on errors.
+std::optional<Timeline> ImportAnyTimeline(FileId file, const ArkitMapping& mapping, Diagnostics& diagnostics);
+
+// Index of the track named `spec` (speaker name first, then a 0-based index), or -1. An empty
+// spec is track 0.
+int FindTrack(const Timeline& timeline, const std::string& spec);
+
+}  // namespace mien::interop

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# libxml2 only checks the BML output here (well-formedness, namespaces); mien itself does not link it.
+find_package(LibXml2 REQUIRED)
+
+add_executable(interop_tests
+  csv_table_test.cpp
+  arkit_mapping_test.cpp
+  openface_test.cpp
+  bml_test.cpp
+  livelink_test.cpp
+  diff_test.cpp)
+target_include_directories(interop_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(interop_tests PRIVATE mien_interop mien_diagnostics LibXml2::LibXml2 GTest::gtest GTest::gtest_main)
+target_compile_definitions(interop_tests PRIVATE
+  MIEN_INTEROP_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data/interop"
+  MIEN_INTEROP_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")
+target_compile_options(interop_tests PRIVATE ${MIEN_WARNINGS})
+gtest_discover_tests(interop_tests)

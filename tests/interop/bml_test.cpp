@@ -1,0 +1,116 @@
+#include "compiler/interop/bml.h"
+
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+
+#include <gtest/gtest.h>
+
+#include "interop_test_util.h"
+
+namespace mien::interop {
+namespace {
+
+struct XmlDoc {
+  explicit XmlDoc(const std::string& text)
+      : doc(xmlReadMemory(text.data(), static_cast<int>(text.size()), "bml.xml", nullptr, XML_PARSE_NONET)) {}
+  ~XmlDoc() { xmlFreeDoc(doc); }
+  xmlDocPtr doc;
+};
+
+std::string Attr(xmlNodePtr n, const char* name) {
+  xmlChar* v = xmlGetProp(n, reinterpret_cast<const xmlChar*>(name));
+  std::string s = v ? reinterpret_cast<const char*>(v) : "";
+  xmlFree(v);
+  return s;
+}
+std::string Ns(xmlNodePtr n) { return n->ns ? reinterpret_cast<const char*>(n->ns->href) : ""; }
+std::string Name(xmlNodePtr n) { return reinterpret_cast<const char*>(n->name); }
+
+std::vector<xmlNodePtr> Elements(xmlNodePtr parent) {
+  std::vector<xmlNodePtr> out;
+  for (xmlNodePtr c = parent->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE) out.push_back(c);
+  return out;
+}
+
+TEST(BmlExport, WellFormedWithBmlAndCoreExtensionNamespaces) {
+  std::string text = ExportBml(testing::SampleTimeline30(), 0);
+  XmlDoc x(text);
+  ASSERT_NE(x.doc, nullptr) << text;
+  xmlNodePtr root = xmlDocGetRootElement(x.doc);
+  EXPECT_EQ(Name(root), "bml");
+  EXPECT_EQ(Ns(root), "http://www.bml-initiative.org/bml/bml-1.0");
+  EXPECT_EQ(Attr(root, "id"), "bml1");
+  EXPECT_EQ(Attr(root, "characterId"), "ann & <bo>");  // escaped in the file, intact after parsing
+  EXPECT_EQ(Attr(root, "composition"), "MERGE");
+  std::vector<xmlNodePtr> kids = Elements(root);
+  // speech, AU6 BOTH, AU12 BOTH (smile), AU2 LEFT (brow), one faceLexeme (raise_brows).
+  ASSERT_EQ(kids.size(), 5u) << text;
+  EXPECT_EQ(Name(kids[0]), "speech");
+  EXPECT_EQ(Ns(kids[0]), "http://www.bml-initiative.org/bml/bml-1.0");
+  for (int i = 1; i <= 3; ++i) {
+    EXPECT_EQ(Name(kids[static_cast<size_t>(i)]), "faceFacs");
+    EXPECT_EQ(Ns(kids[static_cast<size_t>(i)]), "http://www.bml-initiative.org/bml/coreextensions-1.0");
+  }
+  EXPECT_EQ(Name(kids[4]), "faceLexeme");
+  EXPECT_EQ(Ns(kids[4]), "http://www.bml-initiative.org/bml/bml-1.0");
+}
+
+TEST(BmlExport, SpeechHasASyncBeforeEveryWord) {
+  std::string text = ExportBml(testing::SampleTimeline30(), 0);
+  EXPECT_NE(text.find("<speech id=\"s1\"><text><sync id=\"w1\"/>Hello <sync id=\"w2\"/>there, <sync id=\"w3\"/>friend"
+                      "</text></speech>"),
+            std::string::npos)
+      << text;
+}
+
+TEST(BmlExport, FaceFacsMergesEqualSidesAndUsesWordSyncs) {
+  std::string text = ExportBml(testing::SampleTimeline30(), 0);
+  // The smile starts at word 2 (0.5 s); its other sync points are plain seconds.
+  EXPECT_NE(text.find("<ext:faceFacs id=\"f1\" au=\"6\" side=\"BOTH\" amount=\"0.600\" start=\"s1:w2\" "
+                      "attackPeak=\"0.700\" relax=\"1.300\" end=\"1.600\"/>"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("au=\"12\" side=\"BOTH\" amount=\"0.800\""), std::string::npos);
+  EXPECT_NE(text.find("<ext:faceFacs id=\"f3\" au=\"2\" side=\"LEFT\" amount=\"0.500\" start=\"0.100\" "
+                      "attackPeak=\"0.300\" relax=\"0.600\" end=\"0.800\"/>"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("<faceLexeme id=\"f4\" lexeme=\"RAISE_BROWS\" amount=\"0.700\" start=\"s1:w3\" "
+                      "attackPeak=\"1.200\" relax=\"1.500\" end=\"1.750\"/>"),
+            std::string::npos)
+      << text;
+}
+
+TEST(BmlExport, UnequalSidesStaySeparateAndLexemesCanBeTurnedOff) {
+  Timeline t = testing::SampleTimeline30();
+  t.tracks[0].instances[0].aus[1].intensity = 0.4;  // AU6_R now differs from AU6_L
+  BmlOptions options;
+  options.use_lexemes = false;
+  std::string text = ExportBml(t, 0, options);
+  EXPECT_NE(text.find("au=\"6\" side=\"LEFT\" amount=\"0.600\""), std::string::npos) << text;
+  EXPECT_NE(text.find("au=\"6\" side=\"RIGHT\" amount=\"0.400\""), std::string::npos) << text;
+  EXPECT_EQ(text.find("faceLexeme"), std::string::npos);
+  EXPECT_NE(text.find("au=\"1\" side=\"BOTH\" amount=\"0.700\" start=\"s1:w3\""), std::string::npos) << text;
+  XmlDoc x(text);
+  EXPECT_NE(x.doc, nullptr);
+}
+
+TEST(BmlExport, HostileTextStaysWellFormed) {
+  Timeline t = testing::SampleTimeline30();
+  t.tracks[0].words[0].text = "<b>&\"'";
+  t.tracks[0].instances[0].emblem = "--->";
+  std::string text = ExportBml(t, 0);
+  XmlDoc x(text);
+  ASSERT_NE(x.doc, nullptr) << text;
+  EXPECT_NE(text.find("&lt;b&gt;&amp;&quot;&apos;"), std::string::npos);
+}
+
+TEST(BmlLexemes, ExpressionNamesMapToUpperCaseLexemes) {
+  EXPECT_EQ(BmlLexemeFor("raise_brows"), "RAISE_BROWS");
+  EXPECT_EQ(BmlLexemeFor("close_eyes"), "CLOSE_EYES");
+  EXPECT_EQ(BmlLexemeFor("smile"), "");
+}
+
+}  // namespace
+}  // namespace mien::interop

@@ -1,0 +1,112 @@
+#include "compiler/interop/diff.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "compiler/interop/import.h"
+#include "compiler/interop/openface.h"
+#include "compiler/timeline/timeline_json.h"
+#include "interop_test_util.h"
+
+namespace mien::interop {
+namespace {
+
+Timeline Constant(double fps, double duration, int au, Side side, double value) {
+  Timeline t;
+  t.fps = fps;
+  t.duration = duration;
+  t.tracks.emplace_back();
+  t.tracks[0].channels.push_back(testing::MakeChannel(au, side, {{0, value}, {duration, value}}));
+  SampleTimeline(t);
+  return t;
+}
+
+TEST(Diff, IdenticalTimelinesHaveZeroError) {
+  Timeline t = testing::SampleTimeline30();
+  TimelineDiff d = DiffTimelines(t, 0, t, 0);
+  EXPECT_EQ(d.frames, 61);
+  EXPECT_EQ(d.channels.size(), t.tracks[0].channels.size());
+  EXPECT_EQ(d.rms, 0);
+  EXPECT_EQ(d.max_abs, 0);
+}
+
+TEST(Diff, ConstantOffsetAndChannelsInOnlyOneSide) {
+  Timeline a = Constant(30, 1, 12, Side::Left, 0.5);
+  Timeline b = Constant(60, 1, 12, Side::Left, 0.3);
+  b.tracks[0].channels.push_back(testing::MakeChannel(26, Side::None, {{0, 0.4}, {1, 0.4}}));
+  TimelineDiff d = DiffTimelines(a, 0, b, 0);
+  EXPECT_EQ(d.fps, 60);     // the finer rate
+  EXPECT_EQ(d.frames, 61);  // 0 .. 1 s at 60 fps
+  ASSERT_EQ(d.channels.size(), 2u);
+  EXPECT_EQ(d.channels[0].name, "AU12_L");
+  EXPECT_NEAR(d.channels[0].rms, 0.2, 1e-12);
+  EXPECT_NEAR(d.channels[0].max_abs, 0.2, 1e-12);
+  EXPECT_EQ(d.channels[1].name, "AU26");
+  EXPECT_FALSE(d.channels[1].in_a);
+  EXPECT_NEAR(d.channels[1].rms, 0.4, 1e-12);
+  EXPECT_NEAR(d.rms, std::sqrt((0.04 + 0.16) / 2), 1e-12);
+  EXPECT_NEAR(d.max_abs, 0.4, 1e-12);
+  EXPECT_EQ(FormatDiffTable(d),
+            "61 frames at 60 fps\n"
+            "channel          rms       max  in\n"
+            "AU12_L      0.200000  0.200000  both\n"
+            "AU26        0.400000  0.400000  B only\n"
+            "overall     0.316228  0.400000  2 channels\n");
+  EXPECT_EQ(FormatDiffCsv(d),
+            "channel,rms,max_abs,in_a,in_b\nAU12_L,0.200000,0.200000,1,1\n"
+            "AU26,0.400000,0.400000,0,1\noverall,0.316228,0.400000,1,1\n");
+}
+
+TEST(Diff, LongerTimelineCountsAbsentTailAsZero) {
+  Timeline a = Constant(10, 1, 12, Side::Left, 1);
+  Timeline b = Constant(10, 1, 12, Side::Left, 1);
+  b.duration = 1.9;  // 10 more frames where A's curve has ended (0) and B's too
+  TimelineDiff d = DiffTimelines(a, 0, b, 0);
+  EXPECT_EQ(d.frames, 20);
+  EXPECT_EQ(d.max_abs, 0);
+}
+
+TEST(ImportAny, DetectsEachFormatByContent) {
+  EXPECT_EQ(DetectInputFormat("  {\"format\": \"mien-timeline\"}"), InputFormat::TimelineJson);
+  EXPECT_EQ(DetectInputFormat("frame, face_id, timestamp, confidence, success, AU01_r\n"), InputFormat::OpenFace);
+  EXPECT_EQ(DetectInputFormat("# note\nTimecode,BlendShapeCount,EyeBlinkLeft\n"), InputFormat::LiveLink);
+  EXPECT_EQ(DetectInputFormat("a,b\n1,2\n"), InputFormat::Unknown);
+}
+
+// A timeline against its own OpenFace export: the sided AUs OpenFace merges show up as the only
+// error (AU2_R gains AU2_L's brow raise), everything else is within the 1e-4 precision.
+TEST(ImportAny, OpenFaceExportDiffsAgainstTheSourceTimeline) {
+  Timeline t = testing::SampleTimeline30();
+  SourceManager sources;
+  Diagnostics diags(sources);
+  FileId json = sources.Add("t.json", TimelineToJson(t));
+  FileId csv = sources.Add("t.csv", ExportOpenFaceCsv(t, 0));
+  std::optional<Timeline> a = ImportAnyTimeline(json, ArkitMapping{}, diags);
+  std::optional<Timeline> b = ImportAnyTimeline(csv, ArkitMapping{}, diags);
+  ASSERT_TRUE(a && b) << testing::Messages(diags);
+  TimelineDiff d = DiffTimelines(*a, 0, *b, 0);
+  for (const ChannelError& e : d.channels) {
+    if (e.name == "AU2_R") EXPECT_NEAR(e.max_abs, 0.5, 1e-4);
+    else if (e.in_a) EXPECT_LE(e.max_abs, 1e-4 + 1e-12) << e.name;
+    else EXPECT_LE(e.max_abs, 0.0) << e.name;  // AUs OpenFace has but the timeline lacks stay 0
+  }
+}
+
+TEST(ImportAny, UnknownContentAndTrackLookup) {
+  SourceManager sources;
+  Diagnostics diags(sources);
+  EXPECT_FALSE(ImportAnyTimeline(sources.Add("x.txt", "hello\n"), ArkitMapping{}, diags));
+  EXPECT_EQ(testing::Messages(diags), "x.txt: not a timeline JSON, OpenFace CSV or Live Link Face CSV file\n");
+  Timeline t = testing::SampleTimeline30();
+  t.tracks.push_back(t.tracks[0]);
+  t.tracks[1].speaker = "bo";
+  EXPECT_EQ(FindTrack(t, ""), 0);
+  EXPECT_EQ(FindTrack(t, "bo"), 1);
+  EXPECT_EQ(FindTrack(t, "1"), 1);
+  EXPECT_EQ(FindTrack(t, "2"), -1);
+  EXPECT_EQ(FindTrack(t, "carl"), -1);
+}
+
+}  // namespace
+}  // namespace mien::interop

@@ -1,0 +1,196 @@
+// `mien export TIMELINE.json --format openface|bml|arkit|livelink|gltf|glb -o OUT`: a timeline in
+// the formats other tools read (docs/interop.md).
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "compiler/interop/arkit_mapping.h"
+#include "compiler/interop/bml.h"
+#include "compiler/interop/import.h"
+#include "compiler/interop/livelink.h"
+#include "compiler/interop/openface.h"
+#include "compiler/timeline/timeline_json.h"
+#include "tools/mien/cli_common.h"
+#include "tools/mien/command.h"
+#ifdef MIEN_WITH_GLTF
+#include "mien/runtime/default_face.h"
+#include "mien/runtime/mesh_io.h"
+#include "mien/runtime/model_io.h"
+#include "runtime/gltf/gltf_export.h"
+#endif
+
+namespace mien::cli {
+
+// Shared with diff_command.cpp: reads `path` into `sources` and returns its id, or reports it.
+std::optional<FileId> ReadInputFile(const std::string& path, SourceManager& sources, Diagnostics& diagnostics) {
+  std::string text, error;
+  if (!ReadFile(path, text, &error)) {
+    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, error);
+    return std::nullopt;
+  }
+  return sources.Add(path, std::move(text));
+}
+
+// The AU -> ARKit mapping from `path`, or from the stdlib folder when `path` is empty.
+std::optional<interop::ArkitMapping> LoadMapping(const std::string& path, const std::string& stdlib_dir,
+                                                 SourceManager& sources, Diagnostics& diagnostics) {
+  std::string file = !path.empty() ? path : (stdlib_dir.empty() ? DefaultStdlibDir() : stdlib_dir) + "/arkit_mapping.csv";
+  std::optional<FileId> id = ReadInputFile(file, sources, diagnostics);
+  if (!id) return std::nullopt;
+  return interop::ParseArkitMapping(*id, diagnostics);
+}
+
+namespace {
+
+class ExportCommand : public Command {
+ public:
+  void Setup(CLI::App& app) override {
+    app.add_option("timeline", input_, "The timeline (JSON from mien compile)")->required();
+    app.add_option("--format", format_, "Output format")
+        ->required()
+        ->check(CLI::IsMember({"openface", "bml", "arkit", "livelink", "gltf", "glb"}));
+    app.add_option("-o,--output", output_, "Where to write ('-' for standard output)")->required();
+    app.add_option("--track", track_, "Track: speaker name or 0-based index (default 0; bml: every track)");
+    app.add_option("--fps", fps_, "livelink: frame rate of the timecodes")->check(CLI::IsMember({30, 60}))->capture_default_str();
+    app.add_option("--mapping", mapping_, "arkit/livelink: AU -> ARKit mapping CSV (default: STDLIB/arkit_mapping.csv)");
+    app.add_option("--presence-threshold", threshold_, "openface: AUxx_c is 1 at values >= this")
+        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    app.add_flag("--no-lexemes", no_lexemes_, "bml: always write faceFacs, never faceLexeme");
+    app.add_option("--mesh", mesh_, "gltf/glb: mesh (OBJ; default: the built-in face)");
+    app.add_option("--model", model_, "gltf/glb: AU model (JSON from mien fit; default: the built-in face's)");
+    common_.Register(app, false);
+    app.add_option("--stdlib", common_.stdlib_dir, "Folder holding arkit_mapping.csv (default: the installed stdlib)");
+  }
+
+  int Run() override {
+    SourceManager sources;
+    Diagnostics diagnostics(sources);
+    int code = Export(sources, diagnostics);
+    PrintDiagnostics(diagnostics, common_);
+    return diagnostics.has_errors() ? (code == kExitUsage ? kExitUsage : kExitInputError) : kExitOk;
+  }
+
+ private:
+  int Export(SourceManager& sources, Diagnostics& diagnostics) {
+    std::optional<FileId> file = ReadInputFile(input_, sources, diagnostics);
+    if (!file) return kExitInputError;
+    Timeline timeline;
+    std::string error;
+    if (!TimelineFromJson(sources.file(*file).text(), timeline, error)) {
+      diagnostics.EmitForPath(DiagKind::TimelineMalformed, input_, error);
+      return kExitInputError;
+    }
+    if (timeline.tracks.empty()) {
+      diagnostics.EmitForPath(DiagKind::TimelineMalformed, input_, "the timeline has no tracks");
+      return kExitInputError;
+    }
+    int track = interop::FindTrack(timeline, track_);
+    if (track < 0) {
+      std::string names;
+      for (size_t i = 0; i < timeline.tracks.size(); ++i)
+        names += fmt::format("{}{} ({})", i ? ", " : "", i, timeline.tracks[i].speaker);
+      diagnostics.EmitForPath(DiagKind::ExportBadOption, input_,
+                              fmt::format("--track '{}' names no track; the tracks are {}", track_, names));
+      return kExitUsage;
+    }
+    if (format_ == "openface") {
+      interop::OpenFaceOptions options;
+      options.presence_threshold = threshold_;
+      return Write(output_, interop::ExportOpenFaceCsv(timeline, track, options), diagnostics);
+    }
+    if (format_ == "bml") return ExportBml(timeline, track, diagnostics);
+    if (format_ == "gltf" || format_ == "glb") return ExportGltf(timeline, track, sources, diagnostics);
+    std::optional<interop::ArkitMapping> mapping = LoadMapping(mapping_, common_.stdlib_dir, sources, diagnostics);
+    if (!mapping) return kExitInputError;
+    if (format_ == "arkit") {
+      bool json = std::filesystem::path(output_).extension() == ".json";
+      return Write(output_, json ? interop::ExportArkitJson(timeline, track, *mapping)
+                                 : interop::ExportArkitCsv(timeline, track, *mapping), diagnostics);
+    }
+    return Write(output_, interop::ExportLiveLinkCsv(timeline, track, *mapping, fps_), diagnostics);
+  }
+
+  // Every track when --track is not given: one block per track, in OUT or, for several tracks,
+  // in OUT-STEM.N.EXT files (a BML block is one XML document).
+  int ExportBml(const Timeline& timeline, int track, Diagnostics& diagnostics) {
+    interop::BmlOptions options;
+    options.use_lexemes = !no_lexemes_;
+    if (!track_.empty() || timeline.tracks.size() == 1 || output_ == "-") {
+      std::string text;
+      if (track_.empty() && output_ == "-")
+        for (size_t i = 0; i < timeline.tracks.size(); ++i) text += interop::ExportBml(timeline, static_cast<int>(i), options);
+      else
+        text = interop::ExportBml(timeline, track, options);
+      return Write(output_, text, diagnostics);
+    }
+    std::filesystem::path out(output_);
+    for (size_t i = 0; i < timeline.tracks.size(); ++i) {
+      std::filesystem::path file = out.parent_path() / fmt::format("{}.{}{}", out.stem().string(), i, out.extension().string());
+      if (Write(file.string(), interop::ExportBml(timeline, static_cast<int>(i), options), diagnostics) != kExitOk)
+        return kExitInputError;
+      std::cerr << fmt::format("wrote {} (track {}, {})\n", file.string(), i, timeline.tracks[i].speaker);
+    }
+    return kExitOk;
+  }
+
+  int ExportGltf(const Timeline& timeline, int track, SourceManager& sources, Diagnostics& diagnostics) {
+#ifdef MIEN_WITH_GLTF
+    if (mesh_.empty() != model_.empty()) {
+      diagnostics.EmitForPath(DiagKind::ExportBadOption, input_, "give both --mesh and --model, or neither (the built-in face)");
+      return kExitUsage;
+    }
+    runtime::Mesh mesh;
+    runtime::AuModel model;
+    if (mesh_.empty()) {
+      runtime::DefaultFace face = runtime::MakeDefaultFace();
+      mesh = std::move(face.mesh);
+      model = std::move(face.model);
+    } else {
+      std::optional<runtime::AuModel> m = runtime::LoadModel(model_, sources, diagnostics);
+      std::optional<runtime::Mesh> g = runtime::LoadObj(mesh_, sources, diagnostics);
+      if (!m || !g) return kExitInputError;
+      model = std::move(*m);
+      mesh = std::move(*g);
+    }
+    runtime::GltfOptions options;
+    options.binary = format_ == "glb";
+    options.track = track;
+    std::string bytes, error;
+    if (!runtime::ExportGltf(timeline, mesh, model, options, bytes, error)) {
+      diagnostics.EmitForPath(DiagKind::ExportBadOption, input_, error);
+      return kExitInputError;
+    }
+    return Write(output_, bytes, diagnostics);
+#else
+    diagnostics.EmitForPath(DiagKind::ExportBadOption, input_,
+                            fmt::format("--format {}: this mien was built without the glTF exporter (runtime/gltf)", format_));
+    return kExitUsage;
+#endif
+  }
+
+  int Write(const std::string& path, const std::string& text, Diagnostics& diagnostics) {
+    std::string error;
+    if (path == "-") {
+      std::cout << text;
+      return kExitOk;
+    }
+    if (!WriteFileAtomically(path, text, error)) {
+      diagnostics.EmitForPath(DiagKind::OutputNotWritable, path, error);
+      return kExitInputError;
+    }
+    return kExitOk;
+  }
+
+  std::string input_, format_, output_, track_, mapping_, mesh_, model_;
+  int fps_ = 60;
+  double threshold_ = 0.2;
+  bool no_lexemes_ = false;
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeExportCommand() { return std::make_unique<ExportCommand>(); }
+
+}  // namespace mien::cli
