@@ -16,7 +16,7 @@ std::string Scene(size_t bytes) {
   static const char* kLines[] = {
       "ANNA: [greeting] Hello Ben, it is good to see you again after all this time!\n",
       "BEN: {happiness 60%: Likewise, Anna.} How was the trip [question_brows]?\n",
-      "ANNA: Long, [sigh] but the view from the train was {interest: simply wonderful}.\n",
+      "ANNA: Long, [thinking] but the view from the train was {interest: simply wonderful}.\n",
       "BEN: I never [doubt] take the train, it is always late [AU4 B +0.1s].\n",
       "ANNA: That is not fair :-) it was on time today, [nod] mostly.\n",
       "BEN: {skepticism: Mostly?} Well, [smile left dur=1.5s] I will believe you.\n",

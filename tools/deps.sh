@@ -9,6 +9,7 @@ MIEN_PACKAGES=(
   libfmt-dev nlohmann-json3-dev libeigen3-dev libcli11-dev
   googletest libgtest-dev libbenchmark-dev
   zlib1g-dev                          # reads the gzip-compressed face shapes
+  libxml2-dev                         # Greta face libraries (XML) and BML checks
   python3-scipy                       # benchmark baseline (scipy's Nelder-Mead)
 )
 if [ -n "${MIEN_EXTRA_PACKAGES:-}" ]; then
