@@ -8,6 +8,24 @@
 
 #include "compiler/diagnostics/diagnostic.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define MIEN_LIMITS_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MIEN_LIMITS_UNDER_ASAN 1
+#endif
+#endif
+
+// Lexing costs about 1 ms a token under ASan + UBSan (the ANTLR runtime's allocations go through
+// the sanitizer allocator; measured: 40,000 emblems 124 s vs 5 s without): inputs of hundreds
+// of thousands of tokens run in the plain build only, so the sanitizer suite stays in budget.
+#ifdef MIEN_LIMITS_UNDER_ASAN
+#define MIEN_SKIP_MANY_TOKENS_UNDER_ASAN() \
+  GTEST_SKIP() << "hundreds of thousands of tokens: too slow under AddressSanitizer, runs in the plain build"
+#else
+#define MIEN_SKIP_MANY_TOKENS_UNDER_ASAN() (void)0
+#endif
+
 namespace mien::limits {
 
 // A file registered in its own SourceManager, with the Diagnostics a reader emits into.

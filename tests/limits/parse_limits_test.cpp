@@ -72,6 +72,7 @@ TEST(ParseLimits, NestingIsCountedAcrossLinesAndUnclosedSpans) {
 }
 
 TEST(ParseLimits, AHundredThousandNestedSpansFailFastWithoutRecursing) {
+  MIEN_SKIP_MANY_TOKENS_UNDER_ASAN();
   // Deep enough to overflow the stack of the generated recursive parser (pitfalls.md).
   InMemory in("very-deep.mien", Nested(100000));
   Script script = Parse(in.file, *in.diagnostics);
@@ -86,6 +87,7 @@ std::string Emblems(size_t n) {
 }
 
 TEST(ParseLimits, TwoHundredThousandEmblemsParse) {
+  MIEN_SKIP_MANY_TOKENS_UNDER_ASAN();
   InMemory in("many.mien", Emblems(200000));
   Script script = Parse(in.file, *in.diagnostics);
   EXPECT_EQ(in.Messages(), "");
@@ -93,6 +95,7 @@ TEST(ParseLimits, TwoHundredThousandEmblemsParse) {
 }
 
 TEST(ParseLimits, OneEmblemMoreIsTooMany) {
+  MIEN_SKIP_MANY_TOKENS_UNDER_ASAN();
   InMemory in("many.mien", Emblems(200001));
   Script script = Parse(in.file, *in.diagnostics);
   EXPECT_TRUE(script.parse_failed);
@@ -100,6 +103,7 @@ TEST(ParseLimits, OneEmblemMoreIsTooMany) {
 }
 
 TEST(ParseLimits, SpansAndEmoticonsCountAsEmblems) {
+  MIEN_SKIP_MANY_TOKENS_UNDER_ASAN();
   InMemory in("mixed.mien", Repeat("{a: x} :) [b]\n", 66667));  // 200001 emblems
   Parse(in.file, *in.diagnostics);
   EXPECT_EQ(in.Messages(), "66667:11 E0006 the file has more than 200000 emblems\n");
@@ -125,6 +129,7 @@ TEST(ParseLimits, TheHundredAndFirstIsCountedNotReported) {
 }
 
 TEST(ParseLimits, ThousandsOfErrorsStayCapped) {
+  MIEN_SKIP_MANY_TOKENS_UNDER_ASAN();
   InMemory in("errors.mien", Errors(20000));
   Parse(in.file, *in.diagnostics);
   EXPECT_EQ(in.Count(DiagKind::SyntaxError), 100);
