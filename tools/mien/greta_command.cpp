@@ -1,0 +1,58 @@
+// `mien import-greta FILE.xml -o module.mien`: a Greta face library as an editable Mien module.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "compiler/interop_greta/greta_import.h"
+#include "tools/mien/cli_common.h"
+#include "tools/mien/command.h"
+
+namespace mien::cli {
+namespace {
+
+class GretaImportCommand : public Command {
+ public:
+  void Setup(CLI::App& app) override {
+    app.add_option("input", input_, "Greta FaceLibrary XML file")->required();
+    app.add_option("-o,--output", output_, "Module file to write ('-' for standard output)")
+        ->capture_default_str();
+    app.add_option("--module", options_.module_name, "The module's @module name")->capture_default_str();
+    app.add_option("--prefix", options_.prefix, "Prefix for every entry name (e.g. greta_)");
+    app.add_option("--category", options_.category, "Category of the imported entries")->capture_default_str();
+    common_.Register(app, /*with_search=*/false);
+  }
+
+  int Run() override {
+    SourceManager sources;
+    Diagnostics diagnostics(sources);
+    GretaImportResult result = ImportGretaFile(input_, options_, sources, diagnostics);
+    PrintDiagnostics(diagnostics, common_);
+    // A partial module would silently drop expressions, so nothing is written on errors.
+    if (diagnostics.has_errors()) return kExitInputError;
+    if (output_ == "-") {
+      std::cout << result.module_text;
+      return kExitOk;
+    }
+    std::string error;
+    if (!WriteFileAtomically(output_, result.module_text, error)) {
+      std::cerr << fmt::format("mien import-greta: error: cannot write '{}': {}\n", output_, error);
+      return kExitInputError;
+    }
+    std::cerr << fmt::format("mien import-greta: wrote {} expressions ({} AU activations) to {}; "
+                             "check it with 'mien dict check {}'\n",
+                             result.expressions, result.actions, output_, output_);
+    return kExitOk;
+  }
+
+ private:
+  std::string input_;
+  std::string output_ = "-";
+  GretaImportOptions options_;
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeGretaImportCommand() { return std::make_unique<GretaImportCommand>(); }
+
+}  // namespace mien::cli
