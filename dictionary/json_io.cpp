@@ -178,8 +178,11 @@ bool ImportDictionaryJson(FileId file, Diagnostics& diagnostics, Dictionary& dic
     }
     const json& entries = Member(doc, "expressions", "document");
     if (!entries.is_array()) throw JsonError{"document.expressions must be an array"};
-    if (entries.size() > kMaxEntries)
-      throw JsonError{fmt::format("document.expressions has {} entries; the limit is {}", entries.size(), kMaxEntries)};
+    if (entries.size() > kMaxEntries) {
+      diagnostics.Emit(DiagKind::TooManyEntries, start,
+                       fmt::format("document.expressions has {} entries; the limit is {}", entries.size(), kMaxEntries));
+      return false;
+    }
     for (size_t i = 0; i < entries.size(); ++i) {
       const json& j = entries[i];
       std::string path = fmt::format("expressions[{}]", i);

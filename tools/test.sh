@@ -6,6 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source tools/deps.sh
 
+# The Khronos glTF validator (npm) checks every exported glTF; its tests are skipped without it.
+if command -v npm >/dev/null && [ ! -d build/node/node_modules/gltf-validator ]; then
+  npm install --silent --no-audit --no-fund --prefix build/node gltf-validator@2.0.0-dev.3.10 >/dev/null 2>&1 ||
+    echo "mien: could not install gltf-validator; the glTF validation tests will be skipped"
+fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600

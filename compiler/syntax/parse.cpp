@@ -238,9 +238,12 @@ class AstBuilder {
   void Directive(MienParser::DirectiveContext* ctx) {
     mien::Directive d;
     d.range = RangeOf(ctx->getStart(), ctx->block() ? ctx->block()->getStop() : ctx->getStop());
-    if (auto* name = ctx->IDENT()) {
+    if (auto* name = ctx->IDENT(); name && !Missing(name)) {
       d.name = name->getText();
       d.name_range = RangeOf(name);
+    } else {
+      // "@" alone: the parser already reported it; name the '@' itself so later passes can point at it.
+      d.name_range = RangeOf(ctx->AT());
     }
     for (auto* arg : ctx->arg()) d.args.push_back(Value(arg->getStart()));
     if (auto* block = ctx->block()) {

@@ -159,6 +159,15 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
   auto tracks = doc.find("tracks");
   if (tracks == doc.end() || !tracks->is_array()) return reader.Fail("timeline: 'tracks' must be an array");
   const int frames = timeline.frame_count();
+  // Samples are materialised per channel: bound frames x channels before allocating any.
+  constexpr double kMaxSamples = 1 << 26;
+  size_t channel_count = 0;
+  for (const json& t : *tracks) {
+    if (auto c = t.find("channels"); t.is_object() && c != t.end() && c->is_array()) channel_count += c->size();
+  }
+  if (static_cast<double>(frames) * static_cast<double>(channel_count) > kMaxSamples)
+    return reader.Fail(fmt::format("timeline: {} frames x {} channels is more than the limit of {} samples", frames,
+                                   channel_count, static_cast<long long>(kMaxSamples)));
   for (size_t ti = 0; ti < tracks->size(); ++ti) {
     const json& t = (*tracks)[ti];
     std::string where = fmt::format("tracks[{}]", ti);

@@ -60,7 +60,7 @@ TEST(DictionaryJsonLimits, OneEntryMoreIsRefused) {
   InMemory in("many.json", DictionaryWithEntries(100001));
   Dictionary dictionary;
   EXPECT_FALSE(ImportText(in, dictionary));
-  EXPECT_EQ(in.Messages(), "1:1 E0608 document.expressions has 100001 entries; the limit is 100000\n");
+  EXPECT_EQ(in.Messages(), "1:1 E0007 document.expressions has 100001 entries; the limit is 100000\n");
   EXPECT_TRUE(dictionary.entries().empty());
 }
 

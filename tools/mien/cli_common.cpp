@@ -45,6 +45,21 @@ void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& optio
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string& error) {
   namespace fs = std::filesystem;
   fs::path target(path);
+  std::error_code ec;
+  fs::file_status status = fs::status(target, ec);
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
+    if (fs::is_directory(status)) {
+      error = "cannot write " + path + ": it is a directory";
+      return false;
+    }
+    // A device or pipe (/dev/stdout, a FIFO): write straight to it; renaming over it would
+    // replace the device node with a regular file.
+    FILE* out = std::fopen(path.c_str(), "wb");
+    bool ok = out && std::fwrite(contents.data(), 1, contents.size(), out) == contents.size();
+    if (out && std::fclose(out) != 0) ok = false;
+    if (!ok) error = std::string("cannot write ") + path + ": " + std::strerror(errno);
+    return ok;
+  }
   fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
   std::vector<char> name(tmpl.begin(), tmpl.end());
