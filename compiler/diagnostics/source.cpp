@@ -18,6 +18,8 @@ LineColumn SourceFile::Locate(uint32_t offset) const {
   uint32_t start = line_starts_[static_cast<size_t>(line - 1)];
   // Columns count code points: skip UTF-8 continuation bytes.
   int column = 1;
+  // A UTF-8 byte-order mark is not a column an editor shows.
+  if (start == 0 && text_.compare(0, 3, "\xEF\xBB\xBF") == 0 && offset >= 3) start = 3;
   for (uint32_t i = start; i < offset; ++i) {
     if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;
   }
