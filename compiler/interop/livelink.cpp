@@ -68,7 +68,7 @@ std::string ExportArkitJson(const Timeline& timeline, int track_index, const Ark
     frames.push_back({{"time", t}, {"weights", weights}});
   }
   doc["frames"] = frames;
-  return doc.dump(1) + "\n";
+  return doc.dump() + "\n";
 }
 
 std::string LiveLinkTimecode(long long frame, int fps) {

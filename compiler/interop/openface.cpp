@@ -131,6 +131,9 @@ std::optional<Timeline> ImportOpenFaceCsv(FileId file, Diagnostics& diagnostics)
     std::vector<Key> keys;
     for (const Frame& frame : frames) keys.push_back({snap(frame.time), frame.values[k]});
     int au = intensity[k].first;
+    // An AU at 0 on every frame says nothing the absence of a channel does not; dropping it keeps
+    // diff tables to the AUs that move.
+    if (std::none_of(keys.begin(), keys.end(), [](const Key& key) { return key.value != 0; })) continue;
     if (HasSides(au)) {
       AddKeyedChannel(timeline.tracks[0], au, Side::Left, keys);
       AddKeyedChannel(timeline.tracks[0], au, Side::Right, keys);

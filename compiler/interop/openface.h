@@ -27,7 +27,8 @@ std::string ExportOpenFaceCsv(const Timeline& timeline, int track, const OpenFac
 // Reads an OpenFace CSV (columns by name, ", " separators tolerated) into a one-track timeline:
 // rows with success == 0 dropped, only the first face_id kept, AUxx_r / 5 clamped to [0,1], AUs
 // with sides (all but 17, 23, 25, 26, 45, as stdlib/facs.mien scores them) on both L and R.
-// Channel curves have a key per frame. Reports malformed input; nullopt on errors.
+// Channels are kept only for AUs that are non-zero on some frame; each has one curve with a key
+// per frame. Reports malformed input; nullopt on errors.
 std::optional<Timeline> ImportOpenFaceCsv(FileId file, Diagnostics& diagnostics);
 
 }  // namespace mien::interop
