@@ -80,6 +80,7 @@ int Dictionary::Add(Expression entry) {
   }
   entries_.push_back(std::move(entry));
   int index = static_cast<int>(entries_.size() - 1);
+  by_name_[Fold(entries_.back().name)] = index;
   Index(index);
   return index;
 }
@@ -102,11 +103,8 @@ const Expression* Dictionary::Lookup(const std::string& name) const {
 }
 
 const Expression* Dictionary::FindByName(const std::string& name) const {
-  std::string folded = Fold(name);
-  for (const Expression& e : entries_) {
-    if (Fold(e.name) == folded) return &e;
-  }
-  return nullptr;
+  auto it = by_name_.find(Fold(name));
+  return it == by_name_.end() ? nullptr : &entries_[static_cast<size_t>(it->second)];
 }
 
 const AuInfo* Dictionary::FindAu(int au) const {

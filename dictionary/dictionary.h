@@ -92,6 +92,7 @@ class Dictionary {
   std::vector<Expression> entries_;
   std::map<int, AuInfo> aus_;
   std::map<std::string, int> by_key_;   // lowercased name/emblem/alias -> entry index
+  std::map<std::string, int> by_name_;  // lowercased canonical name -> entry index
   std::vector<std::string> modules_;    // In load order.
 };
 

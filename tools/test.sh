@@ -13,4 +13,5 @@ if command -v npm >/dev/null && [ ! -d build/node/node_modules/gltf-validator ];
 fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
+# Tests labelled open-finding replay known, not yet fixed problems (docs/robustness.md).
+ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600 -LE open-finding

@@ -1,7 +1,9 @@
 // Reading a word-timing file: size limit, encoding, format detection, then the format's reader.
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <vector>
 #include <sstream>
 
 #include "compiler/timing/timing_internal.h"
@@ -104,28 +106,32 @@ bool ParseWordTimingText(FileId file, Diagnostics& diagnostics, WordTimingFile& 
 bool LoadWordTimingFile(const std::string& path, SourceManager& sources, Diagnostics& diagnostics,
                         WordTimingFile& out) {
   out = WordTimingFile{};
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the timing file: it is a directory");
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     diagnostics.EmitForPath(DiagKind::FileNotReadable, path,
                             "cannot read the timing file: " + std::string(std::strerror(errno)));
     return false;
   }
-  in.seekg(0, std::ios::end);
-  std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size < 0) {
-    diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the timing file");
-    return false;
-  }
+  // Read in chunks up to the limit: a reported size cannot be trusted (pipes, /dev/zero).
   // A UTF-16 file becomes at most 1.5 times larger as UTF-8; the limit applies to the bytes read.
-  if (static_cast<size_t>(size) > kMaxTimingFileBytes) {
-    diagnostics.EmitForPath(DiagKind::InputTooLarge, path,
-                            "the timing file is " + std::to_string(size) + " bytes; the limit is " +
-                                std::to_string(kMaxTimingFileBytes) + " (64 MiB)");
-    return false;
+  std::string bytes;
+  std::vector<char> chunk(1 << 16);
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    bytes.append(chunk.data(), static_cast<size_t>(in.gcount()));
+    if (bytes.size() > kMaxTimingFileBytes) {
+      diagnostics.EmitForPath(DiagKind::InputTooLarge, path,
+                              "the timing file is larger than " + std::to_string(kMaxTimingFileBytes) +
+                                  " bytes (64 MiB), the limit");
+      return false;
+    }
   }
-  std::string bytes(static_cast<size_t>(size), '\0');
-  if (size > 0 && !in.read(bytes.data(), size)) {
+  if (in.bad()) {
     diagnostics.EmitForPath(DiagKind::FileNotReadable, path, "cannot read the timing file");
     return false;
   }

@@ -183,7 +183,7 @@ TEST_F(FaultInjection, TimingFileIsAFolder) {
 
 TEST_F(FaultInjection, ImportOfAFolder) {
   fs::create_directory(dir_ / "mod.mien");
-  Spit(script_, "@import ./mod.mien\nHello [smile].\n");
+  Spit(script_, "@import \"mod.mien\"\nHello [smile].\n");
   Outcome o = Mien(Compile(dir_ / "out.json"));
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_TRUE(o.err.find("E0001") != std::string::npos || o.err.find("E0203") != std::string::npos) << o.err;
@@ -230,9 +230,9 @@ TEST_F(FaultInjection, OpenFinding_OutOfMemoryIsAnErrorNotAnAbort) {
   // (SIGABRT, 134) today because nothing catches it (tools/mien/main.cpp).
   Spit(script_, "@fps 200\nANNA: Hello [smile hold=20s] there, {sad: my old} friend.\n");
   int failed_cleanly = 0, ran_out = 0;
-  // mien needs 10 to 15 MB of address space for this script (RelWithDebInfo); step through
+  // mien needs some tens of MB of address space for this script (RelWithDebInfo); step through
   // the range where it runs out. Below it the dynamic loader fails (exit 127): not ours.
-  for (int kib = 6000; kib <= 40000; kib += 1000) {
+  for (int kib = 6000; kib <= 160000; kib += 4000) {
     Outcome o = Mien(Compile(dir_ / "out.json"), "ulimit -v " + std::to_string(kib) + ";");
     SCOPED_TRACE("ulimit -v " + std::to_string(kib));
     if (o.exit_code == 0) continue;

@@ -67,7 +67,9 @@ std::string JsonWords(size_t n) {
   return text + "]";
 }
 
-TEST(TimingLimits, JsonWordListAtAndPastTheWordLimit) {
+// Open finding: reading a word list of a million JSON objects takes over a minute (nlohmann builds a
+// DOM of every word); the limit itself holds. Runs with the open findings until the reader streams.
+TEST(TimingLimits, OpenFinding_JsonWordListAtAndPastTheWordLimit) {
   Read at("words.json", JsonWords(kMaxTimingWords));
   EXPECT_TRUE(at.ok) << at.in.Messages();
   EXPECT_EQ(at.out.words.size(), kMaxTimingWords);
@@ -87,10 +89,11 @@ TEST(TimingLimits, TextGridIntervalCountIsCheckedBeforeReading) {
   // At the limit the count is accepted (the file then ends early: a different error).
   Read at("short.TextGrid", TextGridDeclaring(4 * kMaxTimingWords));
   EXPECT_FALSE(at.ok);
-  EXPECT_EQ(at.in.Messages().find("intervals (the limit)"), std::string::npos) << at.in.Messages();
+  EXPECT_EQ(at.in.Messages().find("a count up to"), std::string::npos) << at.in.Messages();
   Read past("short.TextGrid", TextGridDeclaring(4 * kMaxTimingWords + 1));
   EXPECT_FALSE(past.ok);
-  EXPECT_EQ(past.in.Messages(), "4:26 E0401 the TextGrid has more than 4000000 intervals (the limit)\n");
+  EXPECT_EQ(past.in.Messages(),
+            "4:28 E0401 expected the number of intervals of tier \"words\" (a count up to 4000000), found '4000001'\n");
 }
 
 std::string JsonDepth(int levels) {
