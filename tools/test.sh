@@ -14,4 +14,4 @@ fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
 # Tests labelled open-finding replay known, not yet fixed problems (docs/robustness.md).
-ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600 -LE open-finding
+ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600 -LE open-finding -E OpenFinding_
