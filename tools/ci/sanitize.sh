@@ -17,11 +17,6 @@ JOBS="${SANITIZE_JOBS:-2}"
 # tests/limits and tests/fuzz join the build through tests/CMakeLists.txt once the lead adds
 # them there; until then tests/limits/attach.cmake adds them.
 extra=()
-if ! grep -q 'add_subdirectory(limits)' "$ROOT/tests/CMakeLists.txt"; then
-  extra+=("-DCMAKE_PROJECT_Mien_INCLUDE=$ROOT/tests/limits/attach.cmake")
-else
-  extra+=("-DCMAKE_PROJECT_Mien_INCLUDE=")
-fi
 
 echo "== configure ($BUILD)"
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
