@@ -59,7 +59,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR)
 endif()
 
 # ---- inside the normal build: replay seeds and regressions through every target (paths from
-# CMAKE_CURRENT_LIST_DIR, so tests/limits/attach.cmake can include() this file too)
+# CMAKE_CURRENT_LIST_DIR)
 set(MIEN_FUZZ_REPLAY_SOURCES ${CMAKE_CURRENT_LIST_DIR}/replay_test.cpp)
 foreach(target IN LISTS MIEN_FUZZ_TARGETS)
   list(APPEND MIEN_FUZZ_REPLAY_SOURCES ${CMAKE_CURRENT_LIST_DIR}/targets/${target}_fuzz.cpp)

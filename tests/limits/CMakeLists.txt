@@ -1,7 +1,7 @@
 # Limit tests (docs/limits.md): every input limit at its value and one past it, and fault
 # injection through the `mien` binary. ctest TIMEOUTs bound the time: an input at a limit must
 # be handled in seconds, not minutes. Paths are relative to this file, not to the current
-# source folder, so tests/limits/attach.cmake can include() it from the top-level folder.
+# source folder.
 add_executable(limits_tests
   ${CMAKE_CURRENT_LIST_DIR}/parse_limits_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/json_limits_test.cpp

@@ -14,13 +14,9 @@ ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="${SANITIZE_BUILD_DIR:-$ROOT/build-asan}"
 JOBS="${SANITIZE_JOBS:-2}"
 
-# tests/limits and tests/fuzz join the build through tests/CMakeLists.txt once the lead adds
-# them there; until then tests/limits/attach.cmake adds them.
-extra=()
-
 echo "== configure ($BUILD)"
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMIEN_SANITIZE=address,undefined -DMIEN_BUILD_BENCH=OFF -DMIEN_BUILD_TESTS=ON "${extra[@]}" >/dev/null
+  -DMIEN_SANITIZE=address,undefined -DMIEN_BUILD_BENCH=OFF -DMIEN_BUILD_TESTS=ON >/dev/null
 echo "== build"
 cmake --build "$BUILD" -j"$JOBS"
 
