@@ -147,6 +147,9 @@ TEST_F(FaultInjection, ReadOnlyFolderKeepsThePreviousOutput) {
     // Root ignores the mode bits: run as nobody, who can read the script but not write `ro`.
     if (std::system("command -v setpriv >/dev/null 2>&1") != 0) GTEST_SKIP() << "running as root without setpriv";
     prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups";
+    // A checkout inside a private folder (mktemp -d is 0700) is unreadable to nobody.
+    std::string probe = prefix + " test -r " + std::string(MIEN_LIMITS_STDLIB_DIR) + "/facs.mien";
+    if (std::system(probe.c_str()) != 0) GTEST_SKIP() << "the stdlib is not readable by nobody from this checkout";
   }
   Outcome o = Mien(Compile(ro / "out.json") + " --stdlib " + Quote(MIEN_LIMITS_STDLIB_DIR), prefix);
   EXPECT_EQ(o.exit_code, 1) << o.err;
