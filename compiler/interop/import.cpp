@@ -24,6 +24,8 @@ InputFormat DetectInputFormat(const std::string& text) {
   if (header.find("timestamp") != std::string::npos && header.find("_r") != std::string::npos &&
       header.find("AU") != std::string::npos)
     return InputFormat::OpenFace;
+  if (header.rfind("frame,time,", 0) == 0 && header.find("eyeBlinkLeft") != std::string::npos)
+    return InputFormat::Arkit;
   return InputFormat::Unknown;
 }
 
@@ -41,10 +43,11 @@ std::optional<Timeline> ImportAnyTimeline(FileId file, const ArkitMapping& mappi
     }
     case InputFormat::OpenFace: return ImportOpenFaceCsv(file, diagnostics);
     case InputFormat::LiveLink: return ImportLiveLinkCsv(file, mapping, diagnostics);
+    case InputFormat::Arkit: return ImportArkitCsv(file, mapping, diagnostics);
     case InputFormat::Unknown: break;
   }
   diagnostics.EmitForPath(DiagKind::TimelineMalformed, source.path(),
-                          "not a timeline JSON, OpenFace CSV or Live Link Face CSV file");
+                          "not a timeline JSON, OpenFace CSV, Live Link Face CSV or ARKit weights CSV file");
   return std::nullopt;
 }
 

@@ -1,4 +1,5 @@
-// Reading any timeline-like file mien diff accepts: timeline JSON, OpenFace CSV, Live Link Face CSV.
+// Reading any timeline-like file mien diff accepts: timeline JSON, OpenFace CSV, Live Link Face CSV,
+// ARKit weights CSV.
 #pragma once
 
 #include <optional>
@@ -10,14 +11,15 @@
 
 namespace mien::interop {
 
-enum class InputFormat { TimelineJson, OpenFace, LiveLink, Unknown };
+enum class InputFormat { TimelineJson, OpenFace, LiveLink, Arkit, Unknown };
 
 // By content: a '{' first -> timeline JSON; a first non-comment line with "Timecode" and
-// "BlendShapeCount" -> Live Link Face; with "timestamp" and an "AU..._r" column -> OpenFace.
+// "BlendShapeCount" -> Live Link Face; with "timestamp" and an "AU..._r" column -> OpenFace;
+// with a "time" column and "eyeBlinkLeft" -> ARKit weights.
 InputFormat DetectInputFormat(const std::string& text);
 
 // Reads file `file` in whichever format DetectInputFormat finds (`mapping` is needed for Live
-// Link). Reports TimelineMalformed / InteropFileMalformed; nullopt on errors.
+// Link and ARKit). Reports TimelineMalformed / InteropFileMalformed; nullopt on errors.
 std::optional<Timeline> ImportAnyTimeline(FileId file, const ArkitMapping& mapping, Diagnostics& diagnostics);
 
 // Index of the track named `spec` (speaker name first, then a 0-based index), or -1. An empty

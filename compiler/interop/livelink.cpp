@@ -29,6 +29,55 @@ std::array<double, kArkitShapeCount> ShapesAt(const Timeline& timeline, const Tr
                            [&](const Channel& c) { return std::clamp(EvaluateChannel(c, t, timeline.blend), 0.0, 1.0); });
 }
 
+// Channel keys of an imported capture, per (au, side).
+using ChannelKeys = std::map<std::pair<int, int>, std::vector<Key>>;
+
+// One frame's AU values, inverted from its 52 shape weights, into `values`.
+void AddShapeFrame(const ArkitMapping& mapping, const std::array<double, kArkitShapeCount>& shapes,
+                   std::map<std::pair<int, int>, double>& values) {
+  for (const AuValue& a : InvertArkitMapping(mapping, shapes)) values[{a.au, static_cast<int>(a.side)}] = a.value;
+}
+
+// The channels that are non-zero somewhere become the timeline's one track.
+void KeepMovingChannels(const ChannelKeys& channels, Timeline& timeline) {
+  for (const auto& [key, keys] : channels) {
+    bool any = std::any_of(keys.begin(), keys.end(), [](const Key& k) { return k.value != 0; });
+    if (any) AddKeyedChannel(timeline.tracks[0], key.first, static_cast<Side>(key.second), keys);
+  }
+  FinishImportedTimeline(timeline);
+}
+
+// Column of each of the 52 shapes in `table`'s header (any spelling), or reports the missing ones.
+bool FindShapeColumns(const CsvTable& table, const char* what, Diagnostics& diagnostics, std::vector<int>& shape_col) {
+  shape_col.assign(kArkitShapeCount, -1);
+  for (size_t c = 0; c < table.header.cells.size(); ++c) {
+    int s = FindArkitShape(table.header.cells[c].text);
+    if (s >= 0) shape_col[static_cast<size_t>(s)] = static_cast<int>(c);
+  }
+  std::string missing;
+  int missing_count = 0;
+  for (int s = 0; s < kArkitShapeCount; ++s)
+    if (shape_col[static_cast<size_t>(s)] < 0) {
+      if (missing_count++ < 3) missing += (missing.empty() ? "'" : ", '") + std::string(LiveLinkShapeOrder()[static_cast<size_t>(s)]) + "'";
+    }
+  if (missing_count == 0) return true;
+  diagnostics.Emit(DiagKind::InteropFileMalformed, {table.file, table.header.begin, table.header.end},
+                   fmt::format("{} header lacks {} of the 52 blendshape columns ({}{})", what, missing_count, missing,
+                               missing_count > 3 ? ", ..." : ""));
+  return false;
+}
+
+// Reads the 52 shape cells of `row`; false (reported) when one is not a number.
+bool ReadShapes(const CsvTable& table, const CsvRow& row, const std::vector<int>& shape_col, Diagnostics& diagnostics,
+                std::array<double, kArkitShapeCount>& shapes) {
+  for (int s = 0; s < kArkitShapeCount; ++s) {
+    std::optional<double> v = NumberCell(table, row, shape_col[static_cast<size_t>(s)], diagnostics);
+    if (!v) return false;
+    shapes[static_cast<size_t>(s)] = *v;
+  }
+  return true;
+}
+
 std::string W(double v) {
   std::string s = fmt::format("{:.6f}", v);
   return s == "-0.000000" ? "0.000000" : s;
@@ -106,23 +155,8 @@ std::optional<Timeline> ImportLiveLinkCsv(FileId file, const ArkitMapping& mappi
   std::vector<std::string> required = {"Timecode"};
   for (const char* r : kRotationColumns) required.push_back(r);
   if (!RequireColumns(table, required, "Live Link Face", diagnostics)) return std::nullopt;
-  std::vector<int> shape_col(kArkitShapeCount, -1);
-  for (size_t c = 0; c < table.header.cells.size(); ++c) {
-    int s = FindArkitShape(table.header.cells[c].text);
-    if (s >= 0) shape_col[static_cast<size_t>(s)] = static_cast<int>(c);
-  }
-  std::string missing;
-  int missing_count = 0;
-  for (int s = 0; s < kArkitShapeCount; ++s)
-    if (shape_col[static_cast<size_t>(s)] < 0) {
-      if (missing_count++ < 3) missing += (missing.empty() ? "'" : ", '") + std::string(LiveLinkShapeOrder()[static_cast<size_t>(s)]) + "'";
-    }
-  if (missing_count > 0) {
-    diagnostics.Emit(DiagKind::InteropFileMalformed, {file, table.header.begin, table.header.end},
-                     fmt::format("Live Link Face header lacks {} of the 52 blendshape columns ({}{})", missing_count,
-                                 missing, missing_count > 3 ? ", ..." : ""));
-    return std::nullopt;
-  }
+  std::vector<int> shape_col;
+  if (!FindShapeColumns(table, "Live Link Face", diagnostics, shape_col)) return std::nullopt;
   int tc_col = table.Column("Timecode");
   struct Row {
     long long seconds;
@@ -151,12 +185,7 @@ std::optional<Timeline> ImportLiveLinkCsv(FileId file, const ArkitMapping& mappi
     }
     Row r{(hh * 60LL + mm) * 60 + ss, ff + frac, {}, {}};
     max_frame = std::max(max_frame, static_cast<double>(ff));
-    bool cells_ok = true;
-    for (int s = 0; s < kArkitShapeCount && cells_ok; ++s) {
-      std::optional<double> v = NumberCell(table, row, shape_col[static_cast<size_t>(s)], diagnostics);
-      if (!v) cells_ok = false;
-      else r.shapes[static_cast<size_t>(s)] = *v;
-    }
+    bool cells_ok = ReadShapes(table, row, shape_col, diagnostics, r.shapes);
     for (int k = 0; k < 9 && cells_ok; ++k) {
       std::optional<double> v = NumberCell(table, row, table.Column(kRotationColumns[k]), diagnostics);
       if (!v) cells_ok = false;
@@ -181,7 +210,7 @@ std::optional<Timeline> ImportLiveLinkCsv(FileId file, const ArkitMapping& mappi
   timeline.fps = fps;
   timeline.tracks.emplace_back();
   double t0 = rows.front().seconds + rows.front().frame / fps;
-  std::map<std::pair<int, int>, std::vector<Key>> channels;  // (au, side) -> keys
+  ChannelKeys channels;
   std::vector<double> times;
   double last = -1;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -197,7 +226,7 @@ std::optional<Timeline> ImportLiveLinkCsv(FileId file, const ArkitMapping& mappi
     }
     last = t;
     std::map<std::pair<int, int>, double> values;
-    for (const AuValue& a : InvertArkitMapping(mapping, r.shapes)) values[{a.au, static_cast<int>(a.side)}] = a.value;
+    AddShapeFrame(mapping, r.shapes, values);
     const LiveLinkAngles& an = options.angles;
     double eye_yaw = (r.rot[3] + r.rot[6]) / 2, eye_pitch = (r.rot[4] + r.rot[7]) / 2;
     auto put = [&](int au, double v) {
@@ -217,11 +246,60 @@ std::optional<Timeline> ImportLiveLinkCsv(FileId file, const ArkitMapping& mappi
     for (auto& [key, v] : values) channels[key].push_back({t, v});
     timeline.duration = t;
   }
-  for (auto& [key, keys] : channels) {
-    bool any = std::any_of(keys.begin(), keys.end(), [](const Key& k) { return k.value != 0; });
-    if (any) AddKeyedChannel(timeline.tracks[0], key.first, static_cast<Side>(key.second), keys);
+  KeepMovingChannels(channels, timeline);
+  return timeline;
+}
+
+std::optional<Timeline> ImportArkitCsv(FileId file, const ArkitMapping& mapping, Diagnostics& diagnostics) {
+  CsvTable table;
+  bool ok = ReadCsvTable(file, diagnostics, table);
+  if (table.header.cells.empty()) return std::nullopt;
+  if (!RequireColumns(table, {"time"}, "ARKit weights", diagnostics)) return std::nullopt;
+  std::vector<int> shape_col;
+  if (!FindShapeColumns(table, "ARKit weights", diagnostics, shape_col)) return std::nullopt;
+  int time_col = table.Column("time");
+  std::vector<double> times;
+  std::vector<std::array<double, kArkitShapeCount>> frames;
+  for (const CsvRow& row : table.rows) {
+    std::optional<double> t = NumberCell(table, row, time_col, diagnostics);
+    std::array<double, kArkitShapeCount> shapes{};
+    if (!t || !ReadShapes(table, row, shape_col, diagnostics, shapes)) { ok = false; continue; }
+    const CsvCell& cell = row.cells[static_cast<size_t>(time_col)];
+    if (!times.empty() && *t <= times.back()) {
+      diagnostics.Emit(DiagKind::InteropFileMalformed, {file, cell.begin, cell.end},
+                       fmt::format("time {} does not increase on the previous row's", cell.text));
+      return std::nullopt;
+    }
+    times.push_back(*t);
+    frames.push_back(shapes);
   }
-  FinishImportedTimeline(timeline);
+  if (!ok) return std::nullopt;
+  if (times.empty()) {
+    diagnostics.Emit(DiagKind::InteropFileMalformed, {file, table.header.begin, table.header.end},
+                     "ARKit weights file has no data rows");
+    return std::nullopt;
+  }
+  Timeline timeline;
+  timeline.source = diagnostics.sources().file(file).path();
+  // The file has times but no rate: the median step gives it (whole frames per second).
+  double fps = 30;
+  if (times.size() >= 2) {
+    std::vector<double> steps;
+    for (size_t i = 1; i < times.size(); ++i) steps.push_back(times[i] - times[i - 1]);
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+    fps = std::clamp(std::round(1 / steps[steps.size() / 2]), 1.0, 1000.0);
+  }
+  timeline.fps = fps;
+  timeline.tracks.emplace_back();
+  ChannelKeys channels;
+  for (size_t i = 0; i < times.size(); ++i) {
+    double t = times[i] - times.front();
+    std::map<std::pair<int, int>, double> values;
+    AddShapeFrame(mapping, frames[i], values);
+    for (auto& [key, v] : values) channels[key].push_back({t, v});
+    timeline.duration = t;
+  }
+  KeepMovingChannels(channels, timeline);
   return timeline;
 }
 

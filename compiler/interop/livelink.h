@@ -28,6 +28,12 @@ std::string ExportArkitCsv(const Timeline& timeline, int track, const ArkitMappi
 // {"format":"mien-arkit","fps":F,"names":[52 names],"frames":[{"time":T,"weights":[52]}...]}.
 std::string ExportArkitJson(const Timeline& timeline, int track, const ArkitMapping& mapping);
 
+// Reads an ARKit weights CSV (a "time" column in seconds and the 52 shapes by name, any
+// spelling; ExportArkitCsv writes one) into a one-track timeline starting at the first row: AUs
+// from the shapes by InvertArkitMapping, fps from the median time step. Only channels that are
+// non-zero somewhere are kept.
+std::optional<Timeline> ImportArkitCsv(FileId file, const ArkitMapping& mapping, Diagnostics& diagnostics);
+
 // "HH:MM:SS:FF.fff" of 0-based frame `frame` at integer rate `fps` (frame 61 at 60 -> 00:00:01:01.000).
 std::string LiveLinkTimecode(long long frame, int fps);
 

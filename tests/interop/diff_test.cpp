@@ -97,7 +97,7 @@ TEST(ImportAny, UnknownContentAndTrackLookup) {
   SourceManager sources;
   Diagnostics diags(sources);
   EXPECT_FALSE(ImportAnyTimeline(sources.Add("x.txt", "hello\n"), ArkitMapping{}, diags));
-  EXPECT_EQ(testing::Messages(diags), "x.txt: not a timeline JSON, OpenFace CSV or Live Link Face CSV file\n");
+  EXPECT_EQ(testing::Messages(diags), "x.txt: not a timeline JSON, OpenFace CSV, Live Link Face CSV or ARKit weights CSV file\n");
   Timeline t = testing::SampleTimeline30();
   t.tracks.push_back(t.tracks[0]);
   t.tracks[1].speaker = "bo";

@@ -1,5 +1,7 @@
 #include "compiler/interop/livelink.h"
 
+#include "compiler/interop/import.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -179,6 +181,71 @@ TEST(ArkitExport, CsvAndJsonCarryThe52CamelCaseNames) {
   EXPECT_EQ(j["frames"].size(), 61u);
   EXPECT_DOUBLE_EQ(j["frames"][30]["weights"][23].get<double>(), 0.8);
   EXPECT_DOUBLE_EQ(j["frames"][30]["time"].get<double>(), 1.0);
+}
+
+// Export -> import of ARKit weights: 6 decimals, so the values come back within 5e-7 on the
+// frames (the CSV has one row per timeline frame and no in-between values to compare).
+TEST(ArkitRoundTrip, ChannelValuesSurviveWithinSixDecimals) {
+  Timeline t = testing::SampleTimeline30();
+  ArkitMapping mapping = StdlibMapping();
+  SourceManager sources;
+  Diagnostics d(sources);
+  FileId f = sources.Add("w.csv", ExportArkitCsv(t, 0, mapping));
+  std::optional<Timeline> back = ImportArkitCsv(f, mapping, d);
+  ASSERT_TRUE(back) << testing::Messages(d);
+  EXPECT_EQ(back->fps, 30);  // from the 1/30 s steps
+  EXPECT_NEAR(back->duration, 2.0, 1e-6);
+  EXPECT_EQ(back->tracks[0].channels.size(), t.tracks[0].channels.size());
+  for (const Channel& orig : t.tracks[0].channels) {
+    const Channel* c = back->tracks[0].Find(orig.au, orig.side);
+    ASSERT_NE(c, nullptr) << orig.Name();
+    for (int i = 0; i < t.frame_count(); ++i) {
+      double time = i / 30.0;
+      EXPECT_NEAR(EvaluateChannel(*c, time, Blend::Max), EvaluateChannel(orig, time, Blend::Max), 5e-7 + 1e-12)
+          << orig.Name() << " at frame " << i;
+    }
+  }
+  // ImportAnyTimeline (mien diff) recognises the export too.
+  Diagnostics d2(sources);
+  std::optional<Timeline> any = ImportAnyTimeline(f, mapping, d2);
+  ASSERT_TRUE(any) << testing::Messages(d2);
+  EXPECT_EQ(any->tracks[0].channels.size(), t.tracks[0].channels.size());
+}
+
+TEST(ArkitImport, MissingColumnsBadCellsAndTimeGoingBack) {
+  ArkitMapping mapping = StdlibMapping();
+  std::string header = "frame,time";
+  for (int i = 0; i < kArkitShapeCount; ++i) header += "," + ArkitName(i);
+  std::string zeros;
+  for (int i = 0; i < kArkitShapeCount; ++i) zeros += ",0";
+  {
+    SourceManager sources;
+    Diagnostics d(sources);
+    EXPECT_FALSE(ImportArkitCsv(sources.Add("a.csv", "frame,time,eyeBlinkLeft\n0,0,1\n"), mapping, d));
+    EXPECT_EQ(testing::Messages(d),
+              "a.csv:1:1: ARKit weights header lacks 51 of the 52 blendshape columns ('EyeLookDownLeft', "
+              "'EyeLookInLeft', 'EyeLookOutLeft', ...)\n");
+  }
+  {
+    SourceManager sources;
+    Diagnostics d(sources);
+    std::string text = header + "\n0,0.5" + zeros + "\n1,0.5" + zeros + "\n";
+    EXPECT_FALSE(ImportArkitCsv(sources.Add("b.csv", text), mapping, d));
+    EXPECT_EQ(testing::Messages(d), "b.csv:3:3: time 0.5 does not increase on the previous row's\n");
+  }
+  {
+    SourceManager sources;
+    Diagnostics d(sources);
+    std::string text = header + "\n0,nan" + zeros + "\n";
+    EXPECT_FALSE(ImportArkitCsv(sources.Add("c.csv", text), mapping, d));
+    EXPECT_EQ(testing::Messages(d), "c.csv:2:3: column 'time': 'nan' is not a number\n");
+  }
+  {
+    SourceManager sources;
+    Diagnostics d(sources);
+    EXPECT_FALSE(ImportArkitCsv(sources.Add("d.csv", header + "\n"), mapping, d));
+    EXPECT_EQ(testing::Messages(d), "d.csv:1:1: ARKit weights file has no data rows\n");
+  }
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // `mien diff A B [--csv OUT]`: per-AU error over time between two timelines or captures
-// (timeline JSON, OpenFace CSV, Live Link Face CSV; detected by content).
+// (timeline JSON, OpenFace CSV, Live Link Face CSV, ARKit weights CSV; detected by content).
 #include <iostream>
 
 #include <fmt/format.h>
@@ -22,12 +22,12 @@ namespace {
 class DiffCommand : public Command {
  public:
   void Setup(CLI::App& app) override {
-    app.add_option("a", a_, "First timeline (JSON, OpenFace CSV or Live Link Face CSV)")->required();
+    app.add_option("a", a_, "First timeline (JSON, OpenFace, Live Link Face or ARKit weights CSV)")->required();
     app.add_option("b", b_, "Second timeline (same choices)")->required();
     app.add_option("--csv", csv_, "Also write the table as CSV here");
     app.add_option("--track-a", track_a_, "Track of A: speaker name or 0-based index (default 0)");
     app.add_option("--track-b", track_b_, "Track of B: speaker name or 0-based index (default 0)");
-    app.add_option("--mapping", mapping_, "AU -> ARKit mapping CSV for Live Link inputs (default: STDLIB/arkit_mapping.csv)");
+    app.add_option("--mapping", mapping_, "AU -> ARKit mapping CSV for Live Link and ARKit inputs (default: STDLIB/arkit_mapping.csv)");
     common_.Register(app, false);
     app.add_option("--stdlib", common_.stdlib_dir, "Folder holding arkit_mapping.csv (default: the installed stdlib)");
   }
