@@ -1,6 +1,7 @@
 add_subdirectory(diagnostics)
 add_subdirectory(timeline)
 add_subdirectory(timing)
+add_subdirectory(speech)  # mien_speech, only when espeak-ng is found
 
 # Front end: the only code that sees ANTLR.
 add_library(mien_syntax STATIC syntax/parse.cpp syntax/values.cpp)
@@ -19,6 +20,9 @@ target_include_directories(mien_compiler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien_compiler PUBLIC mien_dictionary mien_syntax mien_timing mien_timeline mien_diagnostics
   PRIVATE fmt::fmt)
 target_compile_options(mien_compiler PRIVATE ${MIEN_WARNINGS})
+if(TARGET mien_speech)
+  target_link_libraries(mien_compiler PUBLIC mien_speech)  # brings MIEN_HAVE_ESPEAK
+endif()
 
 foreach(part interop interop_greta)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)

@@ -11,6 +11,7 @@ MIEN_PACKAGES=(
   zlib1g-dev                          # reads the gzip-compressed face shapes
   libxml2-dev                         # Greta face libraries (XML) and BML checks
   python3-scipy                       # benchmark baseline (scipy's Nelder-Mead)
+  libespeak-ng-dev                    # offline speech timing and WAV (pulls espeak-ng-data)
 )
 if [ -n "${MIEN_EXTRA_PACKAGES:-}" ]; then
   read -r -a extra <<<"$MIEN_EXTRA_PACKAGES"

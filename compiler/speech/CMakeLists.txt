@@ -1,0 +1,41 @@
+# Offline speech through espeak-ng (Debian libespeak-ng-dev). Built only when the library is
+# found; MIEN_HAVE_ESPEAK tells the driver and the tools. Without it the text model is the default.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ESPEAK_NG QUIET IMPORTED_TARGET espeak-ng)
+endif()
+if(ESPEAK_NG_FOUND)
+  set(MIEN_ESPEAK_TARGET PkgConfig::ESPEAK_NG)
+else()
+  find_path(MIEN_ESPEAK_INCLUDE_DIR espeak-ng/speak_lib.h)
+  find_library(MIEN_ESPEAK_LIBRARY espeak-ng)
+  if(MIEN_ESPEAK_INCLUDE_DIR AND MIEN_ESPEAK_LIBRARY)
+    add_library(mien_espeak_ng INTERFACE)
+    target_include_directories(mien_espeak_ng INTERFACE ${MIEN_ESPEAK_INCLUDE_DIR})
+    target_link_libraries(mien_espeak_ng INTERFACE ${MIEN_ESPEAK_LIBRARY})
+    set(MIEN_ESPEAK_TARGET mien_espeak_ng)
+  endif()
+endif()
+
+# The tests live in tests/compiler/speech. tests/CMakeLists.txt is not this folder's to edit, so
+# they are included at the end of the top-level directory, once enable_testing() has run and the
+# `mien` target exists (a deferred call may not add a subdirectory, hence include). They are
+# included without espeak-ng too: the command-line tests then check the error it gives.
+set(MIEN_SPEECH_TESTS ${PROJECT_SOURCE_DIR}/tests/compiler/speech/speech_tests.cmake)
+if(MIEN_BUILD_TESTS AND EXISTS ${MIEN_SPEECH_TESTS})
+  # EVAL: a deferred call's arguments are expanded when it runs, in the top-level scope.
+  cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY \"${PROJECT_SOURCE_DIR}\" CALL include \"${MIEN_SPEECH_TESTS}\")")
+endif()
+
+if(NOT MIEN_ESPEAK_TARGET)
+  message(STATUS "espeak-ng not found: speech timing by the text model only (install libespeak-ng-dev)")
+  return()
+endif()
+message(STATUS "espeak-ng found: offline speech timing and WAV output")
+
+add_library(mien_speech STATIC speech_text.cpp espeak_speech.cpp wav.cpp)
+target_include_directories(mien_speech PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mien_speech PUBLIC mien_timing mien_diagnostics mien_timeline PRIVATE ${MIEN_ESPEAK_TARGET} fmt::fmt)
+target_compile_definitions(mien_speech PUBLIC MIEN_HAVE_ESPEAK=1)
+target_compile_options(mien_speech PRIVATE ${MIEN_WARNINGS})
+

@@ -1,0 +1,148 @@
+// SynthesizeSpeech over espeak-ng's synchronous API.
+#include <espeak-ng/speak_lib.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "compiler/speech/speech.h"
+
+namespace mien {
+namespace {
+
+// espeak-ng keeps its voice, rate and callback in globals: one synthesis at a time.
+std::mutex& EspeakMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// What the callback collects for one espeak_Synth call; set while the mutex is held.
+struct Collector {
+  std::vector<int16_t> audio;
+  SpeechEvents events;
+  int sample_rate = 22050;
+};
+Collector* g_collector = nullptr;
+
+int Collect(short* wav, int count, espeak_EVENT* events) {
+  Collector* c = g_collector;
+  if (!c) return 1;  // Nobody is listening: ask espeak-ng to stop.
+  if (wav && count > 0) c->audio.insert(c->audio.end(), wav, wav + count);
+  for (espeak_EVENT* e = events; e && e->type != espeakEVENT_LIST_TERMINATED; ++e) {
+    int64_t sample = static_cast<int64_t>(e->audio_position) * c->sample_rate / 1000;
+    if (e->type == espeakEVENT_WORD) c->events.words.push_back({e->text_position, sample});
+    else if (e->type == espeakEVENT_END || e->type == espeakEVENT_MSG_TERMINATED) c->events.clause_ends.push_back(sample);
+  }
+  return 0;
+}
+
+// espeak_Initialize once per process; its sample rate, or 0 with `error` when it cannot start.
+int Initialise(std::string& error) {
+  static int sample_rate = -2;
+  if (sample_rate == -2) {
+    // DONT_EXIT: a missing espeak-ng-data must be an error here, not exit() inside the library.
+    sample_rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
+    if (sample_rate > 0) espeak_SetSynthCallback(Collect);
+  }
+  if (sample_rate <= 0) {
+    error = "espeak-ng could not start (is espeak-ng-data installed, or ESPEAK_DATA_PATH set?)";
+    return 0;
+  }
+  return sample_rate;
+}
+
+bool SameText(const char* a, const std::string& b) {
+  if (!a || std::strlen(a) != b.size()) return false;
+  for (size_t i = 0; i < b.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
+}
+
+// espeak_SetVoiceByName matches voice names and file names ("en-us" is the file en-US), but
+// many voices are known by their language only ("en-gb" is the file "en"): try both.
+bool SelectVoice(const std::string& name) {
+  if (espeak_SetVoiceByName(name.c_str()) == EE_OK) return true;
+  const espeak_VOICE** voices = espeak_ListVoices(nullptr);
+  for (int i = 0; voices && voices[i]; ++i) {
+    // `languages` is a list of (priority byte, name, NUL), ended by a zero priority.
+    for (const char* p = voices[i]->languages; p && *p; p += std::strlen(p + 1) + 2) {
+      if (SameText(p + 1, name) || SameText(voices[i]->name, name)) {
+        espeak_VOICE spec{};
+        spec.languages = p + 1;
+        return espeak_SetVoiceByProperties(&spec) == EE_OK;
+      }
+    }
+  }
+  return false;
+}
+
+int64_t Seconds(double s, int rate) { return static_cast<int64_t>(std::llround(std::max(0.0, s) * rate)); }
+
+}  // namespace
+
+SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const SpeechVoice& voice,
+                                 Diagnostics& diagnostics) {
+  SpeechSynthesis out;
+  std::lock_guard<std::mutex> lock(EspeakMutex());
+  std::string error;
+  const int rate = Initialise(error);
+  if (rate == 0) {
+    diagnostics.Emit(DiagKind::SpeechUnavailable, voice.name_range, error);
+    return out;
+  }
+  out.sample_rate = rate;
+  out.engine = std::string("espeak-ng ") + espeak_Info(nullptr);
+  if (voice.name.empty() || !SelectVoice(voice.name)) {
+    diagnostics.Emit(DiagKind::SpeechVoiceUnknown, voice.name_range,
+                     fmt::format("espeak-ng has no voice '{}'; voices are named by language, e.g. en-us, en-gb, fr, de",
+                                 voice.name));
+    return out;
+  }
+  const int wpm = std::clamp(voice.words_per_minute, kMinSpeechWpm, kMaxSpeechWpm);
+  espeak_SetParameter(espeakRATE, wpm, 0);
+
+  for (const SpeechToken& t : tokens)
+    if (t.kind == SpeechToken::Kind::Word) out.words.push_back(TimedWord{t.text, 0, 0});
+  out.samples.assign(static_cast<size_t>(Seconds(voice.lead_in, rate)), 0);
+  const int64_t min_edge_silence = rate / 20;  // 50 ms: longer than a stop closure, shorter than a pause.
+  std::vector<SpeechText> turns = BuildSpeechTexts(tokens);
+  for (size_t i = 0; i < turns.size(); ++i) {
+    const SpeechText& turn = turns[i];
+    Collector collector;
+    collector.sample_rate = rate;
+    g_collector = &collector;
+    espeak_ERROR status = espeak_Synth(turn.text.c_str(), turn.text.size() + 1, 0, POS_CHARACTER, 0,
+                                       espeakCHARS_UTF8, nullptr, nullptr);
+    g_collector = nullptr;
+    if (status != EE_OK) {
+      diagnostics.Emit(DiagKind::SpeechUnavailable, SourceRange{},
+                       fmt::format("espeak-ng failed on turn {} (error {})", i + 1, static_cast<int>(status)));
+      out.words.clear();
+      out.samples.clear();
+      return out;
+    }
+    std::sort(collector.events.clause_ends.begin(), collector.events.clause_ends.end());
+    std::vector<std::pair<double, double>> times = TimeTurnWords(turn, collector.events, collector.audio, min_edge_silence);
+    // The turn's trailing pause is replaced by turn_pause (or nothing, at the end of the take).
+    size_t keep = collector.audio.size();
+    while (keep > 0 && collector.audio[keep - 1] == 0) --keep;
+    keep = std::max(keep, static_cast<size_t>(std::ceil(times.empty() ? 0.0 : times.back().second)));
+    keep = std::min(keep, collector.audio.size());
+    if (i > 0) out.samples.insert(out.samples.end(), static_cast<size_t>(Seconds(voice.turn_pause, rate)), 0);
+    const double offset = static_cast<double>(out.samples.size());
+    for (size_t k = 0; k < times.size(); ++k) {
+      TimedWord& w = out.words[static_cast<size_t>(turn.word_index[k])];
+      w.start = (offset + times[k].first) / rate;
+      w.end = (offset + std::min(times[k].second, static_cast<double>(keep))) / rate;
+    }
+    out.samples.insert(out.samples.end(), collector.audio.begin(), collector.audio.begin() + static_cast<long>(keep));
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace mien
