@@ -56,3 +56,23 @@ endif()
 if(MIEN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Install and package: bin/mien, share/mien/stdlib, lib/cmake/Mien (find_package(Mien) with
+# Mien::mien and mien_add_scripts, docs/build-integration.md). The build tree is a package too:
+# -DMien_DIR=<this build dir> works without installing. Fixed relative folders, not GNUInstallDirs:
+# mien finds its stdlib at ../share/mien/stdlib beside the executable.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY stdlib/ DESTINATION share/mien/stdlib)
+set(MIEN_PACKAGE_STDLIB_DIR share/mien/stdlib)
+configure_package_config_file(cmake/MienConfig.cmake.in ${PROJECT_BINARY_DIR}/cmake/install/MienConfig.cmake
+  INSTALL_DESTINATION lib/cmake/Mien PATH_VARS MIEN_PACKAGE_STDLIB_DIR)
+# 0.x: a new minor version may change the language, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/MienConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/cmake/install/MienConfig.cmake ${PROJECT_BINARY_DIR}/MienConfigVersion.cmake
+  cmake/MienScripts.cmake DESTINATION lib/cmake/Mien)
+install(EXPORT MienTargets NAMESPACE Mien:: DESTINATION lib/cmake/Mien)
+export(EXPORT MienTargets NAMESPACE Mien:: FILE ${PROJECT_BINARY_DIR}/MienTargets.cmake)
+set(MIEN_PACKAGE_STDLIB_DIR ${MIEN_SOURCE_STDLIB_DIR})
+configure_package_config_file(cmake/MienConfig.cmake.in ${PROJECT_BINARY_DIR}/MienConfig.cmake
+  INSTALL_DESTINATION ${PROJECT_BINARY_DIR} INSTALL_PREFIX ${PROJECT_BINARY_DIR} PATH_VARS MIEN_PACKAGE_STDLIB_DIR)
+configure_file(cmake/MienScripts.cmake ${PROJECT_BINARY_DIR}/MienScripts.cmake COPYONLY)

@@ -23,3 +23,5 @@ if(TARGET mien_greta AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/greta_command.cpp)
   target_link_libraries(mien PRIVATE mien_greta)
   target_compile_definitions(mien PRIVATE MIEN_WITH_GRETA=1)
 endif()
+# `cmake --install`: bin/mien, exported as Mien::mien (the package block is in the top-level CMakeLists.txt).
+install(TARGETS mien EXPORT MienTargets RUNTIME DESTINATION bin)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -27,9 +28,24 @@ void CommonOptions::Register(CLI::App& app, bool with_search) {
 
 ModuleSearchPath CommonOptions::Search() const {
   ModuleSearchPath search;
-  search.stdlib_dir = stdlib_dir.empty() ? DefaultStdlibDir() : stdlib_dir;
+  search.stdlib_dir = ResolveStdlibDir(stdlib_dir);
   search.dirs = include_dirs;
   return search;
+}
+
+std::string ResolveStdlibDir(const std::string& option) {
+  namespace fs = std::filesystem;
+  if (!option.empty()) return option;
+  if (const char* env = std::getenv("MIEN_STDLIB"); env && *env) return env;
+  // The installed location comes before the compiled-in source path: an installed mien must use
+  // the stdlib of its own version even while the checkout it was built from still exists.
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    fs::path installed = exe.parent_path() / ".." / "share" / "mien" / "stdlib";
+    if (fs::is_directory(installed, ec)) return installed.lexically_normal().string();
+  }
+  return DefaultStdlibDir();
 }
 
 void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& options) {

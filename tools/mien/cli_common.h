@@ -22,6 +22,11 @@ struct CommonOptions {
   ModuleSearchPath Search() const;
 };
 
+// The standard library folder, by priority: `option` (--stdlib) when not empty, else $MIEN_STDLIB,
+// else ../share/mien/stdlib beside the executable (an installed mien uses the stdlib installed
+// with it), else the source tree's stdlib/ this binary was built from.
+std::string ResolveStdlibDir(const std::string& option);
+
 // Prints the collected diagnostics to stderr in the chosen format.
 void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& options);
 
