@@ -32,3 +32,5 @@ foreach(part limits fuzz interop gltf greta)
     add_subdirectory(${part})
   endif()
 endforeach()
+# find_package(Mien) and mien_add_scripts from an install and from this build tree.
+add_subdirectory(cmake_package)
