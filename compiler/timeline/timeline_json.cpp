@@ -1,6 +1,10 @@
 #include "compiler/timeline/timeline_json.h"
 
+#include <array>
 #include <cmath>
+#include <iterator>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -63,62 +67,238 @@ bool ReadSide(Reader& reader, const json& object, Side& side, const std::string&
   return true;
 }
 
+// Writes JSON text straight into a string, in the layout of nlohmann's dump(1): the output is
+// byte-identical to the DOM-based writer it replaces, so timelines on disk and golden files do not
+// change. No JSON values are built: nlohmann's initializer-list constructor and its destructor
+// allocate inside noexcept code, so running out of memory there ended in std::terminate instead of
+// std::bad_alloc reaching the command line.
+class JsonWriter {
+ public:
+  explicit JsonWriter(std::string& out) : out_(out) {}
+
+  // Containers: members and elements are written by the caller in between.
+  void BeginObject() { Open('{'); }
+  void EndObject() { Close('}'); }
+  void BeginArray() { Open('['); }
+  void EndArray() { Close(']'); }
+  // The key of the next member. Members must come in byte order of their keys (nlohmann's objects
+  // are std::maps, so the old output was sorted).
+  void Key(std::string_view key) {
+    Element();
+    String(key);
+    out_ += ": ";
+    after_key_ = true;
+  }
+  template <typename T>
+  void Member(std::string_view key, const T& value) {
+    Key(key);
+    Value(value);
+  }
+
+  void Value(std::string_view s) {
+    Element();
+    String(s);
+  }
+  void Value(const char* s) { Value(std::string_view(s)); }
+  void Value(const std::string& s) { Value(std::string_view(s)); }
+  void Value(int v) {
+    Element();
+    fmt::format_to(std::back_inserter(out_), "{}", v);
+  }
+  void Value(double v) {
+    Element();
+    if (!std::isfinite(v)) {
+      out_ += "null";  // What nlohmann writes for NaN and infinities.
+      return;
+    }
+    // nlohmann's own Grisu2 conversion and layout ("1.0", "1e-07"), so every digit stays as before.
+    std::array<char, 64> buffer;
+    char* end = nlohmann::detail::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
+    out_.append(buffer.data(), static_cast<size_t>(end - buffer.data()));
+  }
+
+ private:
+  struct Level {
+    bool empty = true;
+  };
+
+  void Open(char bracket) {
+    Element();
+    out_ += bracket;
+    levels_.push_back(Level{});
+  }
+  void Close(char bracket) {
+    bool empty = levels_.back().empty;
+    levels_.pop_back();
+    if (!empty) {
+      out_ += '\n';
+      Indent();
+    }
+    out_ += bracket;
+  }
+  // Before a key, or a value that is not a member's: separator, new line, indentation.
+  void Element() {
+    if (after_key_) {
+      after_key_ = false;
+      return;
+    }
+    if (levels_.empty()) return;
+    out_ += levels_.back().empty ? "\n" : ",\n";
+    levels_.back().empty = false;
+    Indent();
+  }
+  void Indent() { out_.append(levels_.size(), ' '); }
+
+  // nlohmann's escaping without ensure_ascii: the two-character escapes, \u00XX for the other
+  // control characters, everything else as is. Invalid UTF-8 (only a file name can hold it) is
+  // replaced by U+FFFD, where nlohmann threw type_error 316.
+  void String(std::string_view s) {
+    out_ += '"';
+    size_t i = 0;
+    while (i < s.size()) {
+      unsigned char c = static_cast<unsigned char>(s[i]);
+      if (c >= 0x80) {
+        size_t n = Utf8Length(s, i);
+        if (n == 0) {
+          out_ += "\xEF\xBF\xBD";
+          ++i;
+        } else {
+          out_.append(s.data() + i, n);
+          i += n;
+        }
+        continue;
+      }
+      switch (c) {
+        case '\b': out_ += "\\b"; break;
+        case '\t': out_ += "\\t"; break;
+        case '\n': out_ += "\\n"; break;
+        case '\f': out_ += "\\f"; break;
+        case '\r': out_ += "\\r"; break;
+        case '"': out_ += "\\\""; break;
+        case '\\': out_ += "\\\\"; break;
+        default:
+          if (c < 0x20) fmt::format_to(std::back_inserter(out_), "\\u{:04x}", c);
+          else out_ += static_cast<char>(c);
+      }
+      ++i;
+    }
+    out_ += '"';
+  }
+
+  // Length of the well-formed UTF-8 sequence starting at s[i] (a byte >= 0x80), 0 if ill-formed.
+  static size_t Utf8Length(std::string_view s, size_t i) {
+    unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return 0;
+    auto byte = [&](size_t k) { return static_cast<unsigned char>(s[i + k]); };
+    // The second byte's range excludes overlong forms, surrogates and code points above U+10FFFF.
+    unsigned char lo = c == 0xE0 ? 0xA0 : c == 0xF0 ? 0x90 : 0x80;
+    unsigned char hi = c == 0xED ? 0x9F : c == 0xF4 ? 0x8F : 0xBF;
+    if (byte(1) < lo || byte(1) > hi) return 0;
+    for (size_t k = 2; k < n; ++k)
+      if (byte(k) < 0x80 || byte(k) > 0xBF) return 0;
+    return n;
+  }
+
+  std::string& out_;
+  std::vector<Level> levels_;
+  bool after_key_ = false;
+};
+
 }  // namespace
 
 std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
-  json doc;
-  doc["format"] = "mien-timeline";
-  doc["version"] = Timeline::kFormatVersion;
-  doc["source"] = timeline.source;
-  doc["fps"] = timeline.fps;
-  doc["duration"] = Round6(timeline.duration);
-  doc["frames"] = timeline.frame_count();
-  doc["easing"] = "smoothstep";
-  doc["blend"] = BlendName(timeline.blend);
-  json tracks = json::array();
+  std::string out;
+  JsonWriter w(out);
+  w.BeginObject();
+  w.Member("blend", BlendName(timeline.blend));
+  w.Member("duration", Round6(timeline.duration));
+  w.Member("easing", "smoothstep");
+  w.Member("format", "mien-timeline");
+  w.Member("fps", timeline.fps);
+  w.Member("frames", timeline.frame_count());
+  w.Member("source", timeline.source);
+  w.Key("tracks");
+  w.BeginArray();
   for (const Track& track : timeline.tracks) {
-    json t;
-    t["speaker"] = track.speaker;
-    json words = json::array();
-    for (const TimedWord& w : track.words) words.push_back({{"text", w.text}, {"start", Round6(w.start)}, {"end", Round6(w.end)}});
-    t["words"] = std::move(words);
-    json instances = json::array();
-    for (const InstanceRecord& r : track.instances) {
-      json aus = json::array();
-      for (const auto& a : r.aus) aus.push_back({{"au", a.au}, {"side", SideJson(a.side)}, {"intensity", Round6(a.intensity)}});
-      instances.push_back({{"expression", r.expression},
-                           {"emblem", r.emblem},
-                           {"start", Round6(r.start)},
-                           {"attackPeak", Round6(r.attack_peak)},
-                           {"relax", Round6(r.relax)},
-                           {"end", Round6(r.end)},
-                           {"intensity", Round6(r.intensity)},
-                           {"line", r.line},
-                           {"column", r.column},
-                           {"aus", std::move(aus)}});
-    }
-    t["instances"] = std::move(instances);
-    json channels = json::array();
+    w.BeginObject();
+    w.Key("channels");
+    w.BeginArray();
     for (const Channel& c : track.channels) {
-      json curves = json::array();
+      w.BeginObject();
+      w.Member("au", c.au);
+      w.Key("curves");
+      w.BeginArray();
       for (const Curve& curve : c.curves) {
-        json keys = json::array();
-        for (const Key& k : curve.keys) keys.push_back({Round6(k.time), Round6(k.value)});
-        curves.push_back({{"instance", curve.instance}, {"keys", std::move(keys)}});
+        w.BeginObject();
+        w.Member("instance", curve.instance);
+        w.Key("keys");
+        w.BeginArray();
+        for (const Key& k : curve.keys) {
+          w.BeginArray();
+          w.Value(Round6(k.time));
+          w.Value(Round6(k.value));
+          w.EndArray();
+        }
+        w.EndArray();
+        w.EndObject();
       }
-      json ch = {{"name", c.Name()}, {"au", c.au}, {"side", SideJson(c.side)}, {"curves", std::move(curves)}};
+      w.EndArray();
+      w.Member("name", c.Name());
       if (with_samples) {
-        json samples = json::array();
-        for (double v : c.samples) samples.push_back(Round6(v));
-        ch["samples"] = std::move(samples);
+        w.Key("samples");
+        w.BeginArray();
+        for (double v : c.samples) w.Value(Round6(v));
+        w.EndArray();
       }
-      channels.push_back(std::move(ch));
+      w.Member("side", SideJson(c.side));
+      w.EndObject();
     }
-    t["channels"] = std::move(channels);
-    tracks.push_back(std::move(t));
+    w.EndArray();
+    w.Key("instances");
+    w.BeginArray();
+    for (const InstanceRecord& r : track.instances) {
+      w.BeginObject();
+      w.Member("attackPeak", Round6(r.attack_peak));
+      w.Key("aus");
+      w.BeginArray();
+      for (const auto& a : r.aus) {
+        w.BeginObject();
+        w.Member("au", a.au);
+        w.Member("intensity", Round6(a.intensity));
+        w.Member("side", SideJson(a.side));
+        w.EndObject();
+      }
+      w.EndArray();
+      w.Member("column", r.column);
+      w.Member("emblem", r.emblem);
+      w.Member("end", Round6(r.end));
+      w.Member("expression", r.expression);
+      w.Member("intensity", Round6(r.intensity));
+      w.Member("line", r.line);
+      w.Member("relax", Round6(r.relax));
+      w.Member("start", Round6(r.start));
+      w.EndObject();
+    }
+    w.EndArray();
+    w.Member("speaker", track.speaker);
+    w.Key("words");
+    w.BeginArray();
+    for (const TimedWord& word : track.words) {
+      w.BeginObject();
+      w.Member("end", Round6(word.end));
+      w.Member("start", Round6(word.start));
+      w.Member("text", word.text);
+      w.EndObject();
+    }
+    w.EndArray();
+    w.EndObject();
   }
-  doc["tracks"] = std::move(tracks);
-  return doc.dump(1) + "\n";
+  w.EndArray();
+  w.Member("version", Timeline::kFormatVersion);
+  w.EndObject();
+  out += '\n';
+  return out;
 }
 
 bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& error) {

@@ -72,6 +72,9 @@ Result RunOnce(long fail_at) {
 }
 
 TEST(AllocationFailure, EveryFailurePointEndsCleanly) {
+  // The first run also builds static state (ANTLR's ATN and DFA caches) that later runs reuse:
+  // count the allocations of a warm run, or the points past its end would never fail anything.
+  ASSERT_EQ(RunOnce(-1), Result::Finished);
   g_count = 0;
   ASSERT_EQ(RunOnce(-1), Result::Finished);
   const long total = g_count.load();
