@@ -10,3 +10,8 @@ find_package(benchmark REQUIRED)
 add_executable(compile_bench compile_bench.cpp)
 target_link_libraries(compile_bench PRIVATE mien_compiler benchmark::benchmark)
 target_compile_definitions(compile_bench PRIVATE MIEN_BENCH_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")
+
+# Deformation throughput against the copy bandwidth measured in the same run (deform_bench.cpp).
+add_executable(deform_bench deform_bench.cpp)
+target_link_libraries(deform_bench PRIVATE mien_runtime benchmark::benchmark)
+target_compile_definitions(deform_bench PRIVATE MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}")

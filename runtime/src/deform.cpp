@@ -118,31 +118,43 @@ long long Deformer::stored_products() const {
   return total;
 }
 
+// Vertices per block of Apply: 1,024 x 12 B of output stay in L1 while every field touching the
+// block adds to it, so a mesh larger than the caches streams each field and the output once per
+// frame instead of re-reading the output once per unit.
+constexpr int kApplyBlock = 1024;
+
 void Deformer::Apply(const std::vector<double>& tau, float* out) const {
   const Impl& m = *impl_;
-  std::memcpy(out, m.neutral.data(), m.neutral.size() * sizeof(float));
-  for (const LinearField& f : m.linear) {
-    float t = static_cast<float>(tau[static_cast<size_t>(f.unit)]);
-    if (t == 0) continue;
-    const Eigen::Index n = static_cast<Eigen::Index>(f.xyz.size());
-    Eigen::Map<Eigen::ArrayXf>(out + 3 * static_cast<size_t>(f.first), n) +=
-        t * Eigen::Map<const Eigen::ArrayXf>(f.xyz.data(), n);
-  }
-  for (const RotationField& f : m.rotations) {
-    float t = static_cast<float>(tau[static_cast<size_t>(f.unit)]);
-    if (t == 0) continue;
-    const Eigen::Vector3f k = f.axis;
-    for (size_t j = 0; j < f.weights.size(); ++j) {
-      float angle = f.weights[j] * t * f.max_angle;
-      if (angle == 0) continue;
-      float* p = out + 3 * (static_cast<size_t>(f.first) + j);
-      Eigen::Vector3f r = Eigen::Vector3f(p[0], p[1], p[2]) - f.pivot;
-      float c = std::cos(angle), s = std::sin(angle);
-      // Rodrigues' formula.
-      Eigen::Vector3f q = r * c + k.cross(r) * s + k * (k.dot(r) * (1 - c)) + f.pivot;
-      p[0] = q.x();
-      p[1] = q.y();
-      p[2] = q.z();
+  for (int b0 = 0; b0 < m.vertex_count; b0 += kApplyBlock) {
+    const int b1 = std::min(m.vertex_count, b0 + kApplyBlock);
+    std::memcpy(out + 3 * static_cast<size_t>(b0), m.neutral.data() + 3 * static_cast<size_t>(b0),
+                3 * static_cast<size_t>(b1 - b0) * sizeof(float));
+    for (const LinearField& f : m.linear) {
+      float t = static_cast<float>(tau[static_cast<size_t>(f.unit)]);
+      const int f1 = f.first + static_cast<int>(f.xyz.size() / 3);
+      const int lo = std::max(b0, f.first), hi = std::min(b1, f1);
+      if (t == 0 || lo >= hi) continue;
+      Eigen::Map<Eigen::ArrayXf>(out + 3 * static_cast<size_t>(lo), 3 * (hi - lo)) +=
+          t * Eigen::Map<const Eigen::ArrayXf>(f.xyz.data() + 3 * static_cast<size_t>(lo - f.first), 3 * (hi - lo));
+    }
+    for (const RotationField& f : m.rotations) {
+      float t = static_cast<float>(tau[static_cast<size_t>(f.unit)]);
+      const int f1 = f.first + static_cast<int>(f.weights.size());
+      const int lo = std::max(b0, f.first), hi = std::min(b1, f1);
+      if (t == 0 || lo >= hi) continue;
+      const Eigen::Vector3f k = f.axis;
+      for (int i = lo; i < hi; ++i) {
+        float angle = f.weights[static_cast<size_t>(i - f.first)] * t * f.max_angle;
+        if (angle == 0) continue;
+        float* p = out + 3 * static_cast<size_t>(i);
+        Eigen::Vector3f r = Eigen::Vector3f(p[0], p[1], p[2]) - f.pivot;
+        float c = std::cos(angle), s = std::sin(angle);
+        // Rodrigues' formula.
+        Eigen::Vector3f q = r * c + k.cross(r) * s + k * (k.dot(r) * (1 - c)) + f.pivot;
+        p[0] = q.x();
+        p[1] = q.y();
+        p[2] = q.z();
+      }
     }
   }
 }

@@ -35,10 +35,12 @@ AuModel TwoUnits() {
   return model;
 }
 
-Positions Grid() {
-  Positions p(21 * 21, 3);
-  for (int i = 0; i < 21; ++i)
-    for (int j = 0; j < 21; ++j) p.row(21 * i + j) << -2 + 0.2 * i, -2 + 0.2 * j, 0.1 * i;
+// n x n vertices on [-2, 2]^2, rising in z along x.
+Positions Grid(int n = 21) {
+  Positions p(n * n, 3);
+  const double step = 4.0 / (n - 1);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) p.row(n * i + j) << -2 + step * i, -2 + step * j, 0.5 * step * i;
   return p;
 }
 
@@ -58,6 +60,24 @@ TEST(Deform, MatchesTheNaiveEvaluation) {
     // Float storage (1e-7 relative of ~3 units) plus the 1e-4 truncation of 0.5 at most.
     EXPECT_LT(worst, 1e-4) << tau[0] << " " << tau[1] << " " << tau[2];
   }
+}
+
+// Apply works block by block (1,024 vertices): fields that start, end or lie inside a block, and
+// rotations crossing blocks, give the same positions as the naive evaluation on a 10,201-vertex grid.
+TEST(Deform, MatchesTheNaiveEvaluationAcrossBlocks) {
+  AuModel model = TwoUnits();
+  Positions grid = Grid(101);
+  Deformer deformer(model, grid);
+  std::vector<float> out(3 * grid.rows());
+  const std::vector<double> tau = {0.8, 0.6, 1};
+  deformer.Apply(tau, out.data());
+  Positions naive;
+  DeformNaive(model, grid, deformer.units(), tau, naive);
+  double worst = 0;
+  for (Eigen::Index i = 0; i < grid.rows(); ++i)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(out[3 * i + k] - naive(i, k)));
+  EXPECT_LT(worst, 1e-4);  // As above: float storage plus truncation.
+  EXPECT_GT(deformer.stored_products(), 2 * 1024);  // The fields span several blocks.
 }
 
 TEST(Deform, LinearUnitsAddAndRotationComesAfter) {
