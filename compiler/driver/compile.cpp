@@ -1,5 +1,6 @@
 #include "compiler/driver/compile.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -11,6 +12,9 @@
 #include "compiler/sema/structure.h"
 #include "compiler/syntax/parse.h"
 #include "compiler/timing/timing.h"
+#ifdef MIEN_HAVE_ESPEAK
+#include "compiler/speech/speech.h"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -58,9 +62,50 @@ void ApplyPragmas(const Script& script, Diagnostics& diagnostics) {
   }
 }
 
-std::vector<TimedWord> TimeWords(const Script& script, const ScriptSettings& settings, const std::string& script_path,
-                                 SourceManager& sources, Diagnostics& diagnostics, std::vector<std::string>& files_read) {
-  if (settings.timing_file.empty()) return TimeByTextModel(script.speech, settings.rate);
+// Times the words by espeak-ng (filling the result's speech) or, when that is not wanted or not
+// possible, by the text model.
+std::vector<TimedWord> TimeBySpeech(const Script& script, const ScriptSettings& settings, const CompileOptions& options,
+                                    Diagnostics& diagnostics, CompileResult& result) {
+  result.timing_source = "text";
+  if (options.speech == SpeechSource::Text) return TimeByTextModel(script.speech, settings.rate);
+#ifdef MIEN_HAVE_ESPEAK
+  bool has_words = false;
+  for (const SpeechToken& t : script.speech) has_words = has_words || t.kind == SpeechToken::Kind::Word;
+  if (!has_words) return {};
+  SpeechVoice voice;
+  voice.name = options.voice.empty() ? settings.speech_voice : options.voice;
+  voice.name_range = options.voice.empty() ? settings.speech_voice_range : SourceRange{};
+  voice.words_per_minute = options.words_per_minute > 0 ? options.words_per_minute : settings.speech_wpm;
+  voice.lead_in = std::isfinite(settings.rate.lead_in) ? settings.rate.lead_in : SpeechRate{}.lead_in;
+  voice.turn_pause = std::isfinite(settings.rate.turn_pause) ? settings.rate.turn_pause : SpeechRate{}.turn_pause;
+  // Auto falls back to the text model when espeak-ng cannot start, with a warning instead of its error.
+  Diagnostics speech_diagnostics(diagnostics.sources());
+  SpeechSynthesis speech = SynthesizeSpeech(script.speech, voice, speech_diagnostics);
+  for (const Diagnostic& d : speech_diagnostics.all()) {
+    bool fallback = options.speech == SpeechSource::Auto && d.kind == DiagKind::SpeechUnavailable;
+    Diagnostic& copy = fallback ? diagnostics.Emit(DiagKind::SpeechFallback, d.range, d.message + "; the text model timed the words")
+                                : diagnostics.Emit(d.kind, d.range, d.message);
+    copy.path = d.path;
+  }
+  if (!speech.ok) return TimeByTextModel(script.speech, settings.rate);
+  result.timing_source = "espeak";
+  result.speech = std::move(speech.samples);
+  result.speech_sample_rate = speech.sample_rate;
+  return std::move(speech.words);
+#else
+  if (options.speech == SpeechSource::Espeak)
+    diagnostics.Emit(DiagKind::SpeechUnavailable, SourceRange{},
+                     "this build of mien has no espeak-ng (install libespeak-ng-dev and rebuild); use --speech text");
+  return TimeByTextModel(script.speech, settings.rate);
+#endif
+}
+
+std::vector<TimedWord> TimeWords(const Script& script, const ScriptSettings& settings, const CompileOptions& options,
+                                 const std::string& script_path, SourceManager& sources, Diagnostics& diagnostics,
+                                 CompileResult& result) {
+  std::vector<std::string>& files_read = result.files_read;
+  if (settings.timing_file.empty()) return TimeBySpeech(script, settings, options, diagnostics, result);
+  result.timing_source = "file";
   fs::path path = settings.timing_file;
   if (path.is_relative() && settings.timing_range.valid()) path = fs::path(script_path).parent_path() / path;
   WordTimingFile file;
@@ -96,6 +141,33 @@ std::vector<TimedWord> TimeWords(const Script& script, const ScriptSettings& set
 
 }  // namespace
 
+const char* SpeechSourceName(SpeechSource source) {
+  switch (source) {
+    case SpeechSource::Auto: return "auto";
+    case SpeechSource::Text: return "text";
+    case SpeechSource::Espeak: return "espeak";
+  }
+  return "auto";
+}
+
+bool ParseSpeechSource(const std::string& name, SpeechSource& source) {
+  for (SpeechSource s : {SpeechSource::Auto, SpeechSource::Text, SpeechSource::Espeak}) {
+    if (name == SpeechSourceName(s)) {
+      source = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SpeechBuiltIn() {
+#ifdef MIEN_HAVE_ESPEAK
+  return true;
+#else
+  return false;
+#endif
+}
+
 CompileResult CompileText(const std::string& path, std::string text, const CompileOptions& options,
                           SourceManager& sources, Diagnostics& diagnostics) {
   CompileResult result;
@@ -130,7 +202,7 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
   }
 
   BoundScript bound = Resolve(script, dictionary.dictionary, diagnostics);
-  std::vector<TimedWord> words = TimeWords(script, settings, path, sources, diagnostics, result.files_read);
+  std::vector<TimedWord> words = TimeWords(script, settings, options, path, sources, diagnostics, result);
   std::vector<Instance> instances = MakeInstances(bound, words, dictionary.dictionary, diagnostics);
   std::vector<WordPosition> positions = AnalyzeStructure(script);
   CheckGrammar(RuleInput{script, instances, words, positions, dictionary.dictionary, settings}, diagnostics);

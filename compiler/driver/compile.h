@@ -2,6 +2,7 @@
 // check the grammar of expressions, generate the timeline.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,20 @@
 
 namespace mien {
 
+// Where word times come from when no word-timing file is given (--timing, @timing wins over all).
+enum class SpeechSource {
+  Auto,    // espeak-ng when this build has it (MIEN_HAVE_ESPEAK), else the text model.
+  Text,    // The text speech model: deterministic, no audio.
+  Espeak,  // espeak-ng; an error (E0405) when this build has no espeak-ng.
+};
+
+// "auto", "text", "espeak"; ParseSpeechSource is false for anything else.
+const char* SpeechSourceName(SpeechSource source);
+bool ParseSpeechSource(const std::string& name, SpeechSource& source);
+
+// True when this build can speak (espeak-ng was found at build time).
+bool SpeechBuiltIn();
+
 struct CompileOptions {
   ModuleSearchPath search;            // Where imports resolve (stdlib and -I folders).
   std::string project_file;           // Explicit project file; empty: look for mien.project upwards.
@@ -19,12 +34,19 @@ struct CompileOptions {
   std::optional<double> fps;          // Overrides @fps.
   std::string timing_file;            // Overrides @timing.
   std::vector<std::pair<std::string, std::string>> rules;  // Command-line rule severities (name, severity).
+  // Library callers get the deterministic text model unless they ask; the `mien` tool asks for Auto.
+  SpeechSource speech = SpeechSource::Text;
+  std::string voice;                  // Overrides @set speech.voice; empty: the script's (default en-us).
+  int words_per_minute = 0;           // Overrides @set speech.wpm; 0: the script's (default 175).
 };
 
 struct CompileResult {
   Timeline timeline;
   std::vector<std::string> files_read;  // Script, project file, modules and timing file (depfiles).
   bool produced = false;                // A timeline was built (there may still be errors).
+  std::string timing_source;            // What timed the words: "text", "espeak" or "file".
+  std::vector<int16_t> speech;          // espeak-ng's speech for the timeline (mono PCM); empty otherwise.
+  int speech_sample_rate = 0;           // Samples per second of `speech`.
 };
 
 // Compiles the script at `path`. Every problem is a diagnostic; the caller decides from

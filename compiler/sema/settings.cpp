@@ -12,7 +12,8 @@ using Kind = ValueToken::Kind;
 
 const char* const kDirectives[] = {"module", "import", "expression", "au", "fps", "rate", "timing", "rule", "set"};
 const char* const kSettings[] = {"blend", "opposing.seconds", "opposing.words", "follows.seconds", "placement.words",
-                                 "timing.comma-pause", "timing.sentence-pause", "timing.turn-pause", "timing.lead-in"};
+                                 "timing.comma-pause", "timing.sentence-pause", "timing.turn-pause", "timing.lead-in",
+                                 "speech.voice", "speech.wpm"};
 
 class SettingsReader {
  public:
@@ -173,6 +174,20 @@ class SettingsReader {
     else if (key == "timing.sentence-pause") seconds(settings_.rate.sentence_pause);
     else if (key == "timing.turn-pause") seconds(settings_.rate.turn_pause);
     else if (key == "timing.lead-in") seconds(settings_.rate.lead_in);
+    else if (key == "speech.voice") {
+      // "en-us", "en-gb+f3": letters, digits and - _ + only, as espeak-ng names voices.
+      bool name = (v.kind == Kind::Ident || v.kind == Kind::String) && !v.text.empty() && v.text.size() <= 64 &&
+                  v.text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_+") ==
+                      std::string::npos;
+      if (!name) return Bad(v, "speech.voice expects an espeak-ng voice name, e.g. en-us");
+      settings_.speech_voice = v.text;
+      settings_.speech_voice_range = v.range;
+    } else if (key == "speech.wpm") {
+      auto n = v.kind == Kind::Number ? ParseNumberText(v.text) : std::nullopt;
+      if (!n || *n < 80 || *n > 450 || *n != static_cast<int>(*n))
+        return Bad(v, "speech.wpm expects words per minute, a whole number from 80 to 450");
+      settings_.speech_wpm = static_cast<int>(*n);
+    }
     else {
       std::string list;
       for (const char* k : kSettings) list += (list.empty() ? "" : ", ") + std::string(k);

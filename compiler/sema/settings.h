@@ -17,6 +17,9 @@ struct ScriptSettings {
   SpeechRate rate;
   std::string timing_file;       // Resolved against the script's folder; empty: text model.
   SourceRange timing_range;
+  std::string speech_voice = "en-us";  // espeak-ng voice (@set speech.voice).
+  SourceRange speech_voice_range;
+  int speech_wpm = 175;                // espeak-ng words per minute (@set speech.wpm), 80 to 450.
   Blend blend = Blend::Max;
   double opposing_seconds = 2.0;  // Opposing expressions warn when closer than this ...
   int opposing_words = 4;         // ... and closer than this many words.

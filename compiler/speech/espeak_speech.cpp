@@ -87,6 +87,14 @@ int64_t Seconds(double s, int rate) { return static_cast<int64_t>(std::llround(s
 SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const SpeechVoice& voice,
                                  Diagnostics& diagnostics) {
   SpeechSynthesis out;
+  size_t word_count = 0;
+  for (const SpeechToken& t : tokens) word_count += t.kind == SpeechToken::Kind::Word;
+  if (word_count > kMaxSpeechWords) {
+    diagnostics.Emit(DiagKind::SpeechUnavailable, tokens.empty() ? SourceRange{} : tokens.front().range,
+                     fmt::format("the script has {} words, more than the {} espeak-ng speaks in one take", word_count,
+                                 kMaxSpeechWords));
+    return out;
+  }
   std::lock_guard<std::mutex> lock(EspeakMutex());
   std::string error;
   const int rate = Initialise(error);

@@ -3,6 +3,7 @@
 // Library target: mien_speech, built only when espeak-ng is found; it defines MIEN_HAVE_ESPEAK.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ struct SpeechVoice {
 // espeak-ng's rate limits in words per minute.
 constexpr int kMinSpeechWpm = 80;
 constexpr int kMaxSpeechWpm = 450;
+
+// Longer scripts are not spoken (about an hour at 175 wpm, 150 MB of PCM): SpeechUnavailable.
+constexpr size_t kMaxSpeechWords = 10000;
 
 // Speech for a script: one time per Word token and the audio those times describe.
 struct SpeechSynthesis {
@@ -71,8 +75,9 @@ std::vector<std::pair<double, double>> TimeTurnWords(const SpeechText& text, con
 
 // Speaks the script's Word tokens with `voice` and times them: lead-in silence, then each turn
 // as espeak-ng says it (its own pauses for punctuation, silence trimmed at the turn's end),
-// turns separated by `voice.turn_pause`. An unknown voice gives SpeechVoiceUnknown, an
-// espeak-ng that cannot start or fails gives SpeechUnavailable; both leave `ok` false.
+// turns separated by `voice.turn_pause`. An unknown voice gives SpeechVoiceUnknown; an
+// espeak-ng that cannot start or fails, or more than kMaxSpeechWords words, give
+// SpeechUnavailable; all leave `ok` false.
 // Thread-safe: espeak-ng has global state, so calls are serialised; it is initialised once.
 SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const SpeechVoice& voice,
                                  Diagnostics& diagnostics);

@@ -85,6 +85,8 @@ TEST_P(Golden, MatchesExpectedOutput) {
   CompileOptions options;
   options.search.stdlib_dir = "stdlib";
   options.find_project = false;
+  // The expectations are the text model's times; espeak-ng's depend on its version and voice.
+  options.speech = SpeechSource::Text;
   CompileResult result = CompileFile(c.script, options, sources, diagnostics);
   std::string text = RenderText(diagnostics);
   text += diagnostics.has_errors() ? "--- exit 1\n" : "--- exit 0\n";

@@ -1,10 +1,14 @@
 // `mien compile FILE -o OUT`: a script to an AU timeline.
+#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "compiler/driver/compile.h"
 #include "compiler/timeline/timeline_json.h"
+#ifdef MIEN_HAVE_ESPEAK
+#include "compiler/speech/speech.h"
+#endif
 #include "tools/mien/cli_common.h"
 #include "tools/mien/command.h"
 
@@ -22,6 +26,14 @@ class CompileCommand : public Command {
     app.add_option("--project", project_, "Project file with @rule and @set lines (default: nearest mien.project)");
     app.add_option("--depfile", depfile_, "Write a Makefile-style depfile listing every file read");
     app.add_flag("--no-samples", no_samples_, "JSON: keep only the curves, not the per-frame samples");
+    app.add_option("--speech", speech_, "Word timing without a timing file: auto (espeak-ng when built in), text, espeak")
+        ->check(CLI::IsMember({"auto", "text", "espeak"}))
+        ->capture_default_str();
+    app.add_option("--voice", voice_, "espeak-ng voice (overrides @set speech.voice; default en-us)");
+    app.add_option("--wpm", wpm_, "espeak-ng words per minute (overrides @set speech.wpm; default 175)")
+        ->check(CLI::Range(80, 450));
+    auto* wav = app.add_option("--wav", wav_, "Where to write espeak-ng's speech (default: the output with .wav)");
+    app.add_flag("--no-wav", no_wav_, "Do not write the speech")->excludes(wav);
     common_.Register(app);
   }
 
@@ -33,15 +45,32 @@ class CompileCommand : public Command {
     options.project_file = project_;
     if (fps_ > 0) options.fps = fps_;
     options.timing_file = timing_;
+    ParseSpeechSource(speech_, options.speech);
+    options.voice = voice_;
+    options.words_per_minute = wpm_;
     CompileResult result = CompileFile(input_, options, sources, diagnostics);
     if (!diagnostics.has_errors() && result.produced) {
       std::string text = format_ == "csv" ? TimelineToCsv(result.timeline) : TimelineToJson(result.timeline, !no_samples_);
       std::string error;
+#ifdef MIEN_HAVE_ESPEAK
+      // The speech is staged first and moved into place only once the timeline is written, so
+      // a failure of either leaves neither new file behind.
+      StagedWav staged;
+      std::string wav_path = WavPath();
+      bool wav = !wav_path.empty() && !result.speech.empty();
+      if (wav && !staged.Stage(wav_path, result.speech, result.speech_sample_rate, error)) {
+        diagnostics.EmitForPath(DiagKind::OutputNotWritable, wav_path, error);
+      } else
+#endif
       if (output_ == "-") {
         std::cout << text;
       } else if (!WriteFileAtomically(output_, text, error)) {
         diagnostics.EmitForPath(DiagKind::OutputNotWritable, output_, error);
       }
+#ifdef MIEN_HAVE_ESPEAK
+      if (wav && !diagnostics.has_errors() && !staged.Commit(error))
+        diagnostics.EmitForPath(DiagKind::OutputNotWritable, wav_path, error);
+#endif
       if (!depfile_.empty() && !diagnostics.has_errors()) {
         std::string deps = fmt::format("{}:", Escape(output_));
         for (const std::string& f : result.files_read) deps += " \\\n  " + Escape(f);
@@ -54,6 +83,15 @@ class CompileCommand : public Command {
   }
 
  private:
+  // --wav, else the output's name with .wav (none for standard output or --no-wav).
+  std::string WavPath() const {
+    if (no_wav_) return "";
+    if (!wav_.empty()) return wav_;
+    if (output_ == "-") return "";
+    std::string path = std::filesystem::path(output_).replace_extension(".wav").string();
+    return path == output_ ? path + ".wav" : path;
+  }
+
   // Makefile depfile escaping of spaces and '#'.
   static std::string Escape(const std::string& path) {
     std::string out;
@@ -66,8 +104,10 @@ class CompileCommand : public Command {
   }
 
   std::string input_, output_, format_ = "json", timing_, project_, depfile_;
+  std::string speech_ = "auto", voice_, wav_;
   double fps_ = 0;
-  bool no_samples_ = false;
+  int wpm_ = 0;
+  bool no_samples_ = false, no_wav_ = false;
   CommonOptions common_;
 };
 

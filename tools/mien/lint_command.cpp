@@ -12,6 +12,12 @@ class LintCommand : public Command {
     app.add_option("files", inputs_, "Scripts to check")->required();
     app.add_option("--project", project_, "Project file with @rule and @set lines (default: nearest mien.project)");
     app.add_option("--timing", timing_, "Word-timing file (for a single script)");
+    app.add_option("--speech", speech_, "Word timing without a timing file: auto (espeak-ng when built in), text, espeak")
+        ->check(CLI::IsMember({"auto", "text", "espeak"}))
+        ->capture_default_str();
+    app.add_option("--voice", voice_, "espeak-ng voice (overrides @set speech.voice; default en-us)");
+    app.add_option("--wpm", wpm_, "espeak-ng words per minute (overrides @set speech.wpm; default 175)")
+        ->check(CLI::Range(80, 450));
     app.add_option("-W,--rule", rules_, "Rule severity, NAME=off|note|warning|error (repeatable)");
     app.add_flag("--werror", werror_, "Treat warnings as errors");
     common_.Register(app);
@@ -24,6 +30,9 @@ class LintCommand : public Command {
     options.search = common_.Search();
     options.project_file = project_;
     options.timing_file = timing_;
+    ParseSpeechSource(speech_, options.speech);
+    options.voice = voice_;
+    options.words_per_minute = wpm_;
     for (const std::string& rule : rules_) {
       size_t eq = rule.find('=');
       std::string name = rule.substr(0, eq), severity = eq == std::string::npos ? "" : rule.substr(eq + 1);
@@ -65,6 +74,8 @@ class LintCommand : public Command {
   std::vector<std::string> inputs_, rules_;
   std::string project_, timing_;
   bool werror_ = false;
+  std::string speech_ = "auto", voice_;
+  int wpm_ = 0;
   CommonOptions common_;
 };
 

@@ -32,6 +32,9 @@ class RenderCommand : public Command {
     app.add_option("--track", track_, "Speaker whose track to render (default: the first)");
     app.add_option("--align", align_path_,
                    "Landmarks JSON {\"mesh\":{NAME:vertex},\"model\":{NAME:[x,y,z]}} for a mesh in another frame");
+    auto* wav = app.add_option("--wav", wav_path_,
+                               "Speech to copy beside the animation (default: the timeline's name with .wav, if it exists)");
+    app.add_flag("--no-wav", no_wav_, "Do not copy the speech")->excludes(wav);
     common_.Register(app, /*with_search=*/false);
   }
 
@@ -167,6 +170,8 @@ class RenderCommand : public Command {
       }
     }
     if (!pc2_path_.empty() && !pc2.Commit(diagnostics)) return Fail(diagnostics);
+    std::string speech_out;
+    if (!CopySpeech(diagnostics, speech_out)) return Fail(diagnostics);
     fmt::print("rendered {} frames at {} fps, {} vertices, {} of {} units driven (at most {} at once)\n", frames,
                timeline.fps, n, std::count_if(drivers.begin(), drivers.end(), [](auto& d) { return !d.empty(); }),
                units.size(), max_active);
@@ -174,11 +179,40 @@ class RenderCommand : public Command {
                aligned ? " (including the alignment back to the mesh frame)" : "");
     if (!obj_dir_.empty()) fmt::print("OBJ sequence: {}/frame_00000.obj ...\n", obj_dir_);
     if (!pc2_path_.empty()) fmt::print("point cache: {}\n", pc2_path_);
+    if (!speech_out.empty()) fmt::print("speech: {}\n", speech_out);
     PrintDiagnostics(diagnostics, common_);
     return kExitOk;
   }
 
  private:
+  // The speech `mien compile` wrote beside the timeline goes with the animation: into the OBJ
+  // folder as speech.wav, else beside the point cache. `written` is empty when there is none.
+  bool CopySpeech(Diagnostics& diagnostics, std::string& written) {
+    namespace fs = std::filesystem;
+    if (no_wav_) return true;
+    std::string source = wav_path_;
+    std::error_code ec;
+    if (source.empty()) {
+      source = fs::path(timeline_path_).replace_extension(".wav").string();
+      if (!fs::is_regular_file(source, ec)) return true;  // Timed without espeak-ng: no speech.
+    }
+    std::optional<std::string> bytes = ReadFileBytes(source, diagnostics);
+    if (!bytes) return false;
+    if (bytes->size() < 44 || bytes->compare(0, 4, "RIFF") != 0 || bytes->compare(8, 4, "WAVE") != 0) {
+      diagnostics.EmitForPath(DiagKind::RuntimeBadOption, source, "not a WAV file (no RIFF/WAVE header)");
+      return false;
+    }
+    std::string target = !obj_dir_.empty() ? (fs::path(obj_dir_) / "speech.wav").string()
+                                           : fs::path(pc2_path_).replace_extension(".wav").string();
+    std::string error;
+    if (!WriteFileAtomically(target, *bytes, error)) {
+      diagnostics.EmitForPath(DiagKind::OutputNotWritable, target, error);
+      return false;
+    }
+    written = target;
+    return true;
+  }
+
   bool Align(const Mesh& mesh, SourceManager& sources, Diagnostics& diagnostics, Similarity& similarity) {
     std::optional<std::string> text = ReadFileBytes(align_path_, diagnostics);
     if (!text) return false;
@@ -246,7 +280,8 @@ class RenderCommand : public Command {
   }
 
   CommonOptions common_;
-  std::string timeline_path_, model_path_, mesh_path_, obj_dir_, pc2_path_, track_, align_path_;
+  std::string timeline_path_, model_path_, mesh_path_, obj_dir_, pc2_path_, track_, align_path_, wav_path_;
+  bool no_wav_ = false;
 };
 
 }  // namespace

@@ -191,5 +191,14 @@ TEST(SynthesizeSpeech, VoicesAreFoundByLanguageToo) {
   }
 }
 
+TEST(SynthesizeSpeech, TooManyWordsAreRefusedBeforeSpeaking) {
+  std::string spec;
+  for (size_t i = 0; i <= kMaxSpeechWords; ++i) spec += "la ";
+  Spoken s = Speak(spec);
+  EXPECT_FALSE(s.speech.ok);
+  EXPECT_TRUE(s.speech.samples.empty());
+  EXPECT_EQ(s.diagnostics, "E0405: the script has 10001 words, more than the 10000 espeak-ng speaks in one take\n");
+}
+
 }  // namespace
 }  // namespace mien
