@@ -31,6 +31,13 @@ if(POLICY CMP0116)
   cmake_policy(SET CMP0116 NEW)
 endif()
 
+# The lint stamp is written by `touch` where there is one: `cmake -E touch` costs a CMake start-up
+# (about as much CPU as the lint itself) for each of possibly thousands of scripts.
+if(CMAKE_HOST_UNIX)
+  find_program(MIEN_TOUCH_EXECUTABLE touch)
+  mark_as_advanced(MIEN_TOUCH_EXECUTABLE)
+endif()
+
 function(mien_add_scripts target)
   cmake_parse_arguments(PARSE_ARGV 1 arg "LINT" "OUTPUT_DIR;FORMAT;STDLIB;PROJECT;OUT_VAR"
                         "SCRIPTS;INCLUDE_DIRS;TIMING_DIR;OPTIONS")
@@ -100,6 +107,12 @@ function(mien_add_scripts target)
                     "scripts rebuild when they change, not when a module or timing file they read does")
   endif()
 
+  if(MIEN_TOUCH_EXECUTABLE)
+    set(touch "${MIEN_TOUCH_EXECUTABLE}")
+  else()
+    set(touch "${CMAKE_COMMAND}" -E touch)
+  endif()
+
   get_property(taken GLOBAL PROPERTY MIEN_SCRIPTS_OUTPUTS)
   set(outputs "")
   foreach(script IN LISTS arg_SCRIPTS)
@@ -149,7 +162,7 @@ function(mien_add_scripts target)
       add_custom_command(
         OUTPUT "${out}"
         COMMAND Mien::mien lint "${script_abs}" ${args} ${arg_OPTIONS}
-        COMMAND "${CMAKE_COMMAND}" -E touch "${out}"
+        COMMAND ${touch} "${out}"
         DEPENDS ${deps}
         COMMENT "Linting Mien script ${rel} (${out_shown})"
         VERBATIM)
