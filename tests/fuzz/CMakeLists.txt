@@ -7,6 +7,7 @@
 #  * From tests/CMakeLists.txt (add_subdirectory(fuzz)) with the normal compiler: the test
 #    `fuzz_replay` runs every target over its seeds (tests/fuzz/seeds/<target>/) and every
 #    input a fuzzer ever crashed on (tests/fuzz/regressions/<target>/), so findings stay fixed.
+#    A new finding's input goes straight to regressions/ with its fix (docs/robustness.md).
 set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json)
 # The runtime's loaders (built with -DMIEN_BUILD_RUNTIME=ON).
 set(MIEN_FUZZ_RUNTIME_TARGETS obj makehuman_target markers pc2 model)
@@ -80,6 +81,3 @@ target_compile_definitions(fuzz_replay PRIVATE MIEN_FUZZ_REPLAY=1
 target_compile_options(fuzz_replay PRIVATE ${MIEN_WARNINGS})
 add_test(NAME fuzz_replay COMMAND fuzz_replay --gtest_filter=FuzzReplay.*)
 set_tests_properties(fuzz_replay PROPERTIES TIMEOUT 120 LABELS "fuzz")
-# Inputs of reported, unfixed findings (open/): red until the fix lands, then moved to regressions/.
-add_test(NAME fuzz_open_findings COMMAND fuzz_replay --gtest_filter=OpenFindings.*)
-set_tests_properties(fuzz_open_findings PROPERTIES TIMEOUT 60 LABELS "fuzz;open-finding")

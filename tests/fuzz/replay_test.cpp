@@ -1,7 +1,6 @@
 // Runs every fuzz target over its inputs in the normal build: the hand-written seeds
 // (seeds/<target>/), the project's own files a fuzzer starts from (stdlib, samples, test data),
-// and every input a fuzzer found a problem with (regressions/<target>/, once fixed). Inputs of
-// findings not fixed yet live in open/<target>/ and run only in the OpenFindings test.
+// and every input a fuzzer found a problem with (regressions/<target>/, added with the fix).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -79,7 +78,7 @@ void Replay(const std::string& target, TargetFn fn, const std::vector<fs::path>&
 }
 
 TEST(FuzzReplay, EveryInputDirectoryNamesATarget) {
-  for (const char* kind : {"seeds", "regressions", "open"}) {
+  for (const char* kind : {"seeds", "regressions"}) {
     std::error_code ec;
     if (!fs::is_directory(kFuzzDir / kind, ec)) continue;
     for (const auto& e : fs::directory_iterator(kFuzzDir / kind)) {
@@ -100,12 +99,6 @@ TEST(FuzzReplay, SeedsProjectFilesAndRegressions) {
     replayed += inputs.size();
   }
   EXPECT_GT(replayed, 20u);
-}
-
-// Findings reported but not fixed yet: each fails (crash, sanitizer report or timeout) until the
-// fix lands; then its input moves to regressions/ (docs/robustness.md).
-TEST(OpenFindings, Replay) {
-  for (const auto& [name, fn] : Registry()) Replay(name, fn, FilesUnder(kFuzzDir / "open" / name));
 }
 
 }  // namespace

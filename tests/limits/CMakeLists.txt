@@ -19,12 +19,8 @@ target_compile_definitions(limits_tests PRIVATE
   MIEN_LIMITS_MIEN_BIN="$<TARGET_FILE:mien>")
 target_compile_options(limits_tests PRIVATE ${MIEN_WARNINGS})
 add_dependencies(limits_tests mien)
-# One ctest per test so each gets its own TIMEOUT; open findings carry a label so a run can
-# leave them out (ctest -LE open-finding) until their fixes land.
-gtest_discover_tests(limits_tests TEST_FILTER "-*OpenFinding_*" DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 60 LABELS limits)
-gtest_discover_tests(limits_tests TEST_FILTER "*OpenFinding_*" DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 90 LABELS "limits;open-finding")
+# One ctest per test so each gets its own TIMEOUT.
+gtest_discover_tests(limits_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS limits)
 
 add_executable(limits_alloc_tests ${CMAKE_CURRENT_LIST_DIR}/alloc_failure_test.cpp)
 target_include_directories(limits_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -32,7 +28,4 @@ target_link_libraries(limits_alloc_tests PRIVATE mien_compiler GTest::gtest GTes
 target_compile_definitions(limits_alloc_tests PRIVATE MIEN_LIMITS_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")
 target_compile_options(limits_alloc_tests PRIVATE ${MIEN_WARNINGS})
 add_test(NAME limits_alloc_tests COMMAND limits_alloc_tests)
-# Open finding: an allocation failing inside nlohmann-json's initializer-list constructor (while
-# the timeline is serialised) unwinds through a noexcept destructor and terminates. Kept as a test
-# so the fix is proven; left out of the default run (ctest -LE open-finding) until then.
-set_tests_properties(limits_alloc_tests PROPERTIES TIMEOUT 120 LABELS "limits;open-finding")
+set_tests_properties(limits_alloc_tests PROPERTIES TIMEOUT 120 LABELS limits)

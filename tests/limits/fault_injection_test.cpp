@@ -192,12 +192,12 @@ TEST_F(FaultInjection, ImportOfAFolder) {
   EXPECT_TRUE(o.err.find("E0001") != std::string::npos || o.err.find("E0203") != std::string::npos) << o.err;
 }
 
-// ---- open findings (docs/robustness.md): these fail until the fixes reported to the lead land.
+// ---- reported findings (docs/robustness.md, findings 3 and 4), fixed: they stay as regressions.
 
-TEST_F(FaultInjection, OpenFinding_ReadErrorAfterOpenIsReported) {
-  // /proc/self/mem opens, then read() fails with EIO at offset 0. ReadFile (dictionary/loader.cpp)
-  // misses it: `buffer << in.rdbuf()` swallows the exception into the *buffer's* failbit, so
-  // the script compiles as empty and a timeline is written.
+TEST_F(FaultInjection, ReadErrorAfterOpenIsReported) {
+  // /proc/self/mem opens, then read() fails with EIO at offset 0. ReadFile once missed it
+  // (`buffer << in.rdbuf()` puts the failure into the *buffer's* state), so the script compiled
+  // as empty and a timeline was written.
   Outcome o = Mien("compile /proc/self/mem -o " + Quote((dir_ / "out.json").string()));
   EXPECT_EQ(o.exit_code, 1) << o.err;
   EXPECT_NE(o.err.find("E0001"), std::string::npos) << o.err;
@@ -212,25 +212,25 @@ TEST_F(FaultInjection, OpenFinding_ReadErrorAfterOpenIsReported) {
 #endif
 #endif
 
-TEST_F(FaultInjection, OpenFinding_EndlessInputStopsAtTheSizeLimit) {
+TEST_F(FaultInjection, EndlessInputStopsAtTheSizeLimit) {
 #ifdef MIEN_UNDER_ASAN
   GTEST_SKIP() << "needs RLIMIT_AS, which AddressSanitizer's shadow memory does not fit in";
 #else
-  // ReadFile reads the whole file before Parse checks the 16 MiB limit: /dev/zero (or a huge
-  // file) is read until memory runs out. RLIMIT_AS keeps this test from taking the machine.
+  // ReadFile reads at most limit + 1 bytes: /dev/zero (or a huge file) is refused, not read until
+  // memory runs out. RLIMIT_AS keeps a regression from taking the machine.
   Outcome o = Mien("compile /dev/zero -o " + Quote((dir_ / "out.json").string()), "ulimit -v 2000000; timeout 60");
   EXPECT_EQ(o.exit_code, 1) << o.err;
   EXPECT_NE(o.err.find("E0004"), std::string::npos) << o.err;
 #endif
 }
 
-TEST_F(FaultInjection, OpenFinding_OutOfMemoryIsAnErrorNotAnAbort) {
+TEST_F(FaultInjection, OutOfMemoryIsAnErrorNotAnAbort) {
 #ifdef MIEN_UNDER_ASAN
   GTEST_SKIP() << "needs RLIMIT_AS, which AddressSanitizer's shadow memory does not fit in";
 #else
   // Address-space limits from "too small to start" to "enough": every run must end with exit
-  // code 0 or 1 and, when memory ran out, a message; std::bad_alloc escaping main() aborts
-  // (SIGABRT, 134) today because nothing catches it (tools/mien/main.cpp).
+  // code 0 or 1 and, when memory ran out, the message of the top-level catch in
+  // tools/mien/main.cpp ("out of memory"); std::bad_alloc escaping main() would abort (134).
   Spit(script_, "@fps 200\nANNA: Hello [smile hold=20s] there, {sad: my old} friend.\n");
   int failed_cleanly = 0, ran_out = 0;
   // mien needs some tens of MB of address space for this script (RelWithDebInfo); step through

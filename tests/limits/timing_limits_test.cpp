@@ -67,9 +67,9 @@ std::string JsonWords(size_t n) {
   return text + "]";
 }
 
-// Open finding: reading a word list of a million JSON objects takes over a minute (nlohmann builds a
-// DOM of every word); the limit itself holds. Runs with the open findings until the reader streams.
-TEST(TimingLimits, OpenFinding_JsonWordListAtAndPastTheWordLimit) {
+// A million JSON word objects once took over ten minutes: json::parse with a callback is quadratic
+// in the length of an array of objects. The reader builds its tree with a SAX handler now.
+TEST(TimingLimits, JsonWordListAtAndPastTheWordLimit) {
   Read at("words.json", JsonWords(kMaxTimingWords));
   EXPECT_TRUE(at.ok) << at.in.Messages();
   EXPECT_EQ(at.out.words.size(), kMaxTimingWords);
