@@ -1,5 +1,7 @@
 // SynthesizeSpeech over espeak-ng's synchronous API.
 #include <espeak-ng/speak_lib.h>
+#include <pthread.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cctype>
@@ -40,10 +42,30 @@ int Collect(short* wav, int count, espeak_EVENT* events) {
   return 0;
 }
 
+void* NoWork(void*) { return nullptr; }
+
+// espeak-ng starts a thread and loads its data when it initialises, and abort()s (a failed
+// assert in fifo_init) when the thread cannot be created, e.g. under an address-space limit.
+// Check first that a thread and room for the data fit, so that case is a diagnostic instead.
+bool RoomToStart() {
+  constexpr size_t kRoom = size_t{32} << 20;  // Its 8 MB thread stack and a few MB of voice data, twice over.
+  void* room = mmap(nullptr, kRoom, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (room == MAP_FAILED) return false;
+  pthread_t thread;
+  bool ok = pthread_create(&thread, nullptr, NoWork, nullptr) == 0;
+  if (ok) pthread_join(thread, nullptr);
+  munmap(room, kRoom);
+  return ok;
+}
+
 // espeak_Initialize once per process; its sample rate, or 0 with `error` when it cannot start.
 int Initialise(std::string& error) {
   static int sample_rate = -2;
   if (sample_rate == -2) {
+    if (!RoomToStart()) {
+      error = "espeak-ng could not start: not enough memory for its thread and data";
+      return 0;  // Not remembered: it may fit later.
+    }
     // DONT_EXIT: a missing espeak-ng-data must be an error here, not exit() inside the library.
     sample_rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
     if (sample_rate > 0) espeak_SetSynthCallback(Collect);
