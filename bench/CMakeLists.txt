@@ -15,3 +15,9 @@ target_compile_definitions(compile_bench PRIVATE MIEN_BENCH_STDLIB_DIR="${PROJEC
 add_executable(deform_bench deform_bench.cpp)
 target_link_libraries(deform_bench PRIVATE mien_runtime benchmark::benchmark)
 target_compile_definitions(deform_bench PRIVATE MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}")
+
+# Lint corpus (bench/lint_corpus/): 1,000 generated scripts, one `mien lint` process against
+# mien_add_scripts(LINT) built by Ninja -j2; `cmake --build <build> --target lint_corpus_bench`.
+add_custom_target(lint_corpus_bench
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint_corpus/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lint_corpus 2
+  DEPENDS mien USES_TERMINAL VERBATIM)
