@@ -127,6 +127,18 @@ TEST(Parse, DirectivesAndBlocks) {
   EXPECT_FALSE(d.after_dialogue);
 }
 
+// '@' starts a directive only in column 1 (the lexer's predicate); elsewhere, even after
+// leading spaces or on a later line, it is text.
+TEST(Parse, AtStartsADirectiveOnlyAtTheStartOfALine) {
+  auto p = ParseText("@fps 25\nMail me at ann@example.com, @noon.\n @fps 30\n@rate 4 sps\n");
+  EXPECT_EQ(p->Messages(), "");
+  ASSERT_EQ(p->script.directives.size(), 2u);
+  EXPECT_EQ(p->script.directives[0].name, "fps");
+  EXPECT_EQ(p->script.directives[1].name, "rate");
+  EXPECT_EQ(Words(p->script),
+            (std::vector<std::string>{"Mail", "me", "at", "ann", "example.com", "noon", "fps", "30"}));
+}
+
 TEST(Parse, UnclosedEmblemIsReportedAndTheNextLineStillParses) {
   auto p = ParseText("Hello [smile there\nBye [nod] now.");
   EXPECT_EQ(p->Messages(), "1:19 E0102 the emblem is not closed: ']' expected before the end of the line\n");
