@@ -25,6 +25,22 @@ for f in bin/mien share/mien/stdlib/stdlib.mien share/mien/stdlib/facs.mien shar
 done
 [ -x "$prefix/bin/mien" ] || die "$prefix/bin/mien is not an executable"
 
+# Which stdlib the installed mien reads: --stdlib, then $MIEN_STDLIB, then its own installed one
+# (ahead of the source tree it was built from, which still exists here).
+cp -R "$prefix/share/mien/stdlib" "$work/env-stdlib"
+cp -R "$prefix/share/mien/stdlib" "$work/option-stdlib"
+printf 'ANNA: Nice to see you [smile] again!\n' >"$work/probe.mien"
+stdlib_read() { sed -n 's|^  \(.*\)/emotions.mien.*|\1|p' "$work/probe.d"; }
+"$prefix/bin/mien" compile "$work/probe.mien" -o "$work/probe.json" --depfile "$work/probe.d" --no-samples ||
+  die "the installed mien cannot compile a one-line script"
+[ "$(stdlib_read)" = "$prefix/share/mien/stdlib" ] || fail "the installed mien read the stdlib in '$(stdlib_read)', not its own"
+MIEN_STDLIB="$work/env-stdlib" "$prefix/bin/mien" compile "$work/probe.mien" -o "$work/probe.json" --depfile "$work/probe.d" --no-samples ||
+  fail "mien compile with MIEN_STDLIB failed"
+[ "$(stdlib_read)" = "$work/env-stdlib" ] || fail "with MIEN_STDLIB the installed mien read '$(stdlib_read)'"
+MIEN_STDLIB="$work/env-stdlib" "$prefix/bin/mien" compile "$work/probe.mien" -o "$work/probe.json" --depfile "$work/probe.d" \
+  --no-samples --stdlib "$work/option-stdlib" || fail "mien compile with --stdlib failed"
+[ "$(stdlib_read)" = "$work/option-stdlib" ] || fail "--stdlib did not win over MIEN_STDLIB: '$(stdlib_read)'"
+
 # The outputs ninja builds: the descriptions after "[k/N] ", sorted, one a line.
 built() { sed -n 's/^\[[0-9]*\/[0-9]*\] //p' | LC_ALL=C sort; }
 
