@@ -361,86 +361,102 @@ class JsonReader {
     return prefix + "[" + std::to_string(index) + "]";
   }
 
+  // Element `index` of the array at `base`, named "prefix[index]" in messages. Path and name are
+  // made only for a message: a million words would otherwise cost millions of allocations.
+  struct Where {
+    const Path& base;
+    const std::string& prefix;
+    size_t index;
+    Path At(const char* key = nullptr) const {
+      Path path = base;
+      path.push_back(std::to_string(index));
+      if (key) path.push_back(key);
+      return path;
+    }
+    std::string Name() const { return Describe(prefix, index); }
+  };
+
+  // `key` of `object`, or nullptr.
+  static const json* Find(const json& object, const char* key) {
+    auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+  }
+
   // Reads `key` of `item` as a time; `present` false when absent and `optional`.
-  bool TimeOf(const json& item, const Path& path, const std::string& name, const char* key, bool optional,
-              double& value, bool& present) {
-    present = item.contains(key) && !item[key].is_null();
+  bool TimeOf(const json& item, const Where& where, const char* key, bool optional, double& value, bool& present) {
+    const json* v = Find(item, key);
+    present = v && !v->is_null();
     if (!present) {
       if (optional) return true;
-      return Fail(path, name + " has no \"" + key + "\"");
+      return Fail(where.At(), where.Name() + " has no \"" + key + "\"");
     }
-    Path at = path;
-    at.push_back(key);
-    const json& v = item[key];
-    if (!v.is_number()) return Fail(at, name + "." + key + " is not a number");
-    value = v.get<double>();
-    if (!std::isfinite(value)) return Fail(at, name + "." + key + " is not finite");
-    if (value < 0) return Fail(at, name + "." + key + " is negative (" + FormatTime(value) + ")");
+    if (!v->is_number()) return Fail(where.At(key), where.Name() + "." + key + " is not a number");
+    value = v->get<double>();
+    if (!std::isfinite(value)) return Fail(where.At(key), where.Name() + "." + key + " is not finite");
+    if (value < 0) return Fail(where.At(key), where.Name() + "." + key + " is negative (" + FormatTime(value) + ")");
     return true;
   }
 
   // Checks a timed item against itself and the previous timed item.
-  bool CheckTimed(double start, double end, const Path& path, const std::string& name) {
+  bool CheckTimed(double start, double end, const Where& where) {
     if (start > end)
-      return Fail(path, name + " starts at " + FormatTime(start) + ", after it ends at " + FormatTime(end));
+      return Fail(where.At(), where.Name() + " starts at " + FormatTime(start) + ", after it ends at " + FormatTime(end));
     if (have_last_ && start < last_end_ - 1e-9)
-      return Fail(path, name + " starts at " + FormatTime(start) + ", before " + last_name_ + " ends at " +
-                            FormatTime(last_end_));
+      return Fail(where.At(), where.Name() + " starts at " + FormatTime(start) + ", before " +
+                                  Describe(last_prefix_, last_index_) + " ends at " + FormatTime(last_end_));
     have_last_ = true;
     last_end_ = end;
-    last_name_ = name;
+    if (last_prefix_ != where.prefix) last_prefix_ = where.prefix;
+    last_index_ = where.index;
     return true;
   }
 
-  bool AddTimed(std::string text, double start, double end, const Path& path, const std::string& name) {
-    return CheckTimed(start, end, path, name) && Add(std::move(text), start, end, path);
+  bool AddTimed(std::string text, double start, double end, const Where& where) {
+    return CheckTimed(start, end, where) && Add(std::move(text), start, end, where);
   }
 
-  bool Add(std::string text, double start, double end, const Path& path) {
-    if (out_.words.size() >= kMaxTimingWords) return Fail(path, "the timing file has more than " +
-                                                                    std::to_string(kMaxTimingWords) +
-                                                                    " words (the limit)");
+  bool Add(std::string text, double start, double end, const Where& where) {
+    if (out_.words.size() >= kMaxTimingWords) return Fail(where.At(), "the timing file has more than " +
+                                                                          std::to_string(kMaxTimingWords) +
+                                                                          " words (the limit)");
     out_.words.push_back(TimedWord{std::move(text), start, end});
     return true;
   }
 
   bool Words(const json& words, const Path& base, const std::string& prefix, Flavour flavour) {
+    // One more than the limit, so the word over it is still reported where it is.
+    if (flavour != Flavour::WhisperX)
+      out_.words.reserve(out_.words.size() + std::min<size_t>(words.size(), kMaxTimingWords + 1));
     for (size_t i = 0; i < words.size(); ++i) {
-      Path path = base;
-      path.push_back(std::to_string(i));
-      std::string name = Describe(prefix, i);
+      Where where{base, prefix, i};
       const json& w = words[i];
-      if (!w.is_object()) return Fail(path, name + " is not an object");
-      const char* text_key = w.contains("word") ? "word" : w.contains("text") ? "text" : nullptr;
-      if (!text_key) return Fail(path, name + " has no \"word\"");
-      if (!w[text_key].is_string()) {
-        Path at = path;
-        at.push_back(text_key);
-        return Fail(at, name + "." + text_key + " is not a string");
-      }
-      std::string text(Trim(w[text_key].get<std::string>()));
+      if (!w.is_object()) return Fail(where.At(), where.Name() + " is not an object");
+      const char* text_key = "word";
+      const json* text_value = Find(w, "word");
+      if (!text_value) text_value = Find(w, text_key = "text");
+      if (!text_value) return Fail(where.At(), where.Name() + " has no \"word\"");
+      if (!text_value->is_string()) return Fail(where.At(text_key), where.Name() + "." + text_key + " is not a string");
+      std::string text(Trim(text_value->get_ref<const std::string&>()));
       bool untimed = false;
       if (flavour == Flavour::Gentle) {
-        if (w.contains("case") && !w["case"].is_string()) {
-          Path at = path;
-          at.push_back("case");
-          return Fail(at, name + ".case is not a string");
+        if (const json* c = Find(w, "case")) {
+          if (!c->is_string()) return Fail(where.At("case"), where.Name() + ".case is not a string");
+          untimed = c->get_ref<const std::string&>() != "success";
         }
-        untimed = w.contains("case") && w["case"].get<std::string>() != "success";
       }
       double start = 0, end = 0;
       bool has_start = false, has_end = false;
       bool optional = flavour == Flavour::WhisperX;
-      if (!untimed && (!TimeOf(w, path, name, "start", optional, start, has_start) ||
-                       !TimeOf(w, path, name, "end", optional, end, has_end)))
+      if (!untimed && (!TimeOf(w, where, "start", optional, start, has_start) ||
+                       !TimeOf(w, where, "end", optional, end, has_end)))
         return false;
       if (text.empty()) continue;  // An empty word is a silence.
       if (untimed || !has_start || !has_end) {
         // Gentle's not-found words and WhisperX's untimed numbers: text only, times interpolated.
-        if (!Add(std::move(text), std::nan(""), std::nan(""), path)) return false;
+        if (!Add(std::move(text), std::nan(""), std::nan(""), where)) return false;
         continue;
       }
-      if (!AddTimed(std::move(text), start, end, path, name)) return false;
+      if (!AddTimed(std::move(text), start, end, where)) return false;
     }
     return true;
   }
@@ -448,9 +464,12 @@ class JsonReader {
   bool WhisperX(const json& doc) {
     const json& segments = doc["segments"];
     if (!segments.is_array()) return Fail({"segments"}, "\"segments\" is not an array");
+    const Path base = {"segments"};
+    const std::string prefix = "segments";
     for (size_t s = 0; s < segments.size(); ++s) {
-      Path path = {"segments", std::to_string(s)};
-      std::string name = Describe("segments", s);
+      Where where{base, prefix, s};
+      Path path = where.At();
+      std::string name = where.Name();
       const json& seg = segments[s];
       if (!seg.is_object()) return Fail(path, name + " is not an object");
       if (seg.contains("words")) {
@@ -465,10 +484,9 @@ class JsonReader {
       if (!seg["text"].is_string()) return Fail(path, name + ".text is not a string");
       double start, end;
       bool present;
-      if (!TimeOf(seg, path, name, "start", false, start, present) ||
-          !TimeOf(seg, path, name, "end", false, end, present))
+      if (!TimeOf(seg, where, "start", false, start, present) || !TimeOf(seg, where, "end", false, end, present))
         return false;
-      if (!CheckTimed(start, end, path, name)) return false;
+      if (!CheckTimed(start, end, where)) return false;
       std::string text = seg["text"].get<std::string>();
       if (!DistributeBySyllables(ctx_, text, start, end, Scanner(ctx_.text).Locate(path), out_.words))
         return false;
@@ -503,26 +521,25 @@ class JsonReader {
       if (!entries.is_array()) return Fail(path, name + " is not an array");
       have_last_ = false;  // Order is checked within a tier; speakers may overlap.
       for (size_t i = 0; i < entries.size(); ++i) {
-        Path at = path;
-        at.push_back(std::to_string(i));
-        std::string item = Describe(name, i);
+        Where where{path, name, i};
         const json& e = entries[i];
         if (!e.is_array() || e.size() != 3 || !e[2].is_string())
-          return Fail(at, item + " is not a [start, end, label] triple");
+          return Fail(where.At(), where.Name() + " is not a [start, end, label] triple");
         double times[2];
         for (int k = 0; k < 2; ++k) {
-          Path v = at;
-          v.push_back(std::to_string(k));
-          if (!e[k].is_number()) return Fail(v, item + "[" + std::to_string(k) + "] is not a number");
-          times[k] = e[k].get<double>();
-          if (!std::isfinite(times[k]) || times[k] < 0)
-            return Fail(v, item + "[" + std::to_string(k) + "] is not a finite time >= 0");
+          if (e[k].is_number()) times[k] = e[k].get<double>();
+          if (!e[k].is_number() || !std::isfinite(times[k]) || times[k] < 0) {
+            Path v = where.At();
+            v.push_back(std::to_string(k));
+            return Fail(v, where.Name() + "[" + std::to_string(k) + "] " +
+                               (e[k].is_number() ? "is not a finite time >= 0" : "is not a number"));
+          }
         }
-        if (!CheckTimed(times[0], times[1], at, item)) return false;
-        std::string text(Trim(e[2].get<std::string>()));
+        if (!CheckTimed(times[0], times[1], where)) return false;
+        std::string text(Trim(e[2].get_ref<const std::string&>()));
         if (text.empty()) continue;  // Silence.
         if (merged.size() >= kMaxTimingWords)
-          return Fail(at, "the timing file has more than " + std::to_string(kMaxTimingWords) + " words (the limit)");
+          return Fail(where.At(), "the timing file has more than " + std::to_string(kMaxTimingWords) + " words (the limit)");
         merged.emplace_back(TimedWord{std::move(text), times[0], times[1]}, merged.size());
       }
     }
@@ -536,7 +553,8 @@ class JsonReader {
   WordTimingFile& out_;
   bool have_last_ = false;
   double last_end_ = 0;
-  std::string last_name_;
+  std::string last_prefix_;  // The last timed item: Describe(last_prefix_, last_index_).
+  size_t last_index_ = 0;
 };
 
 }  // namespace

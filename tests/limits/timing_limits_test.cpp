@@ -63,7 +63,7 @@ TEST(TimingLimits, OneWordMoreIsRefused) {
 std::string JsonWords(size_t n) {
   std::string text = "[";
   text.reserve(40 * n);
-  for (size_t i = 0; i < n; ++i) text += std::string(i ? "," : "") + R"({"word":"a","start":0,"end":0})";
+  for (size_t i = 0; i < n; ++i) text.append(i ? "," : "").append(R"({"word":"a","start":0,"end":0})");
   return text + "]";
 }
 
