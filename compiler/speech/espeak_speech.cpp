@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <new>
 
 #include <fmt/format.h>
 
@@ -27,17 +28,24 @@ struct Collector {
   std::vector<int16_t> audio;
   SpeechEvents events;
   int sample_rate = 22050;
+  bool out_of_memory = false;
 };
 Collector* g_collector = nullptr;
 
 int Collect(short* wav, int count, espeak_EVENT* events) {
   Collector* c = g_collector;
   if (!c) return 1;  // Nobody is listening: ask espeak-ng to stop.
-  if (wav && count > 0) c->audio.insert(c->audio.end(), wav, wav + count);
-  for (espeak_EVENT* e = events; e && e->type != espeakEVENT_LIST_TERMINATED; ++e) {
-    int64_t sample = static_cast<int64_t>(e->audio_position) * c->sample_rate / 1000;
-    if (e->type == espeakEVENT_WORD) c->events.words.push_back({e->text_position, sample});
-    else if (e->type == espeakEVENT_END || e->type == espeakEVENT_MSG_TERMINATED) c->events.clause_ends.push_back(sample);
+  // No exception may cross espeak-ng's C frames: a full memory stops the synthesis instead.
+  try {
+    if (wav && count > 0) c->audio.insert(c->audio.end(), wav, wav + count);
+    for (espeak_EVENT* e = events; e && e->type != espeakEVENT_LIST_TERMINATED; ++e) {
+      int64_t sample = static_cast<int64_t>(e->audio_position) * c->sample_rate / 1000;
+      if (e->type == espeakEVENT_WORD) c->events.words.push_back({e->text_position, sample});
+      else if (e->type == espeakEVENT_END || e->type == espeakEVENT_MSG_TERMINATED) c->events.clause_ends.push_back(sample);
+    }
+  } catch (const std::bad_alloc&) {
+    c->out_of_memory = true;
+    return 1;
   }
   return 0;
 }
@@ -148,9 +156,11 @@ SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const S
     espeak_ERROR status = espeak_Synth(turn.text.c_str(), turn.text.size() + 1, 0, POS_CHARACTER, 0,
                                        espeakCHARS_UTF8, nullptr, nullptr);
     g_collector = nullptr;
-    if (status != EE_OK) {
+    if (status != EE_OK || collector.out_of_memory) {
       diagnostics.Emit(DiagKind::SpeechUnavailable, SourceRange{},
-                       fmt::format("espeak-ng failed on turn {} (error {})", i + 1, static_cast<int>(status)));
+                       collector.out_of_memory
+                           ? fmt::format("espeak-ng's speech for turn {} does not fit in memory", i + 1)
+                           : fmt::format("espeak-ng failed on turn {} (error {})", i + 1, static_cast<int>(status)));
       out.words.clear();
       out.samples.clear();
       return out;
