@@ -72,8 +72,7 @@ Timeline Codegen(const Script& script, const std::vector<Instance>& instances, c
     for (auto& [key, channel] : channels[t]) timeline.tracks[t].channels.push_back(std::move(channel));
   }
   timeline.duration = duration;
-  SampleTimeline(timeline);
-  return timeline;
+  return timeline;  // Unsampled: writers sample each channel when they need frames (timeline.h).
 }
 
 }  // namespace mien

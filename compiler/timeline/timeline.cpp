@@ -59,26 +59,35 @@ double EvaluateChannel(const Channel& channel, double t, Blend blend) {
   return std::min(value, 1.0);
 }
 
-void SampleTimeline(Timeline& timeline) {
+std::vector<double> SampleChannel(const Timeline& timeline, const Channel& channel) {
   const int frames = timeline.frame_count();
   const double fps = timeline.fps;
-  for (Track& track : timeline.tracks) {
-    for (Channel& channel : track.channels) {
-      // Each curve touches only the frames inside its keys, so a long script costs time in
-      // proportion to its curves' lengths, not to frames x curves.
-      channel.samples.assign(static_cast<size_t>(frames), 0.0);
-      for (const Curve& curve : channel.curves) {
-        if (curve.keys.empty()) continue;
-        int first = std::max(0, static_cast<int>(std::ceil(curve.keys.front().time * fps - 1e-9)));
-        int last = std::min(frames - 1, static_cast<int>(std::floor(curve.keys.back().time * fps + 1e-9)));
-        for (int i = first; i <= last; ++i) {
-          double v = EvaluateCurve(curve, i / fps);
-          double& s = channel.samples[static_cast<size_t>(i)];
-          s = timeline.blend == Blend::Max ? std::max(s, v) : std::min(1.0, s + v);
-        }
-      }
+  // Each curve touches only the frames inside its keys, so a long script costs time in
+  // proportion to its curves' lengths, not to frames x curves.
+  std::vector<double> samples(static_cast<size_t>(frames), 0.0);
+  for (const Curve& curve : channel.curves) {
+    if (curve.keys.empty()) continue;
+    int first = std::max(0, static_cast<int>(std::ceil(curve.keys.front().time * fps - 1e-9)));
+    int last = std::min(frames - 1, static_cast<int>(std::floor(curve.keys.back().time * fps + 1e-9)));
+    for (int i = first; i <= last; ++i) {
+      double v = EvaluateCurve(curve, i / fps);
+      double& s = samples[static_cast<size_t>(i)];
+      s = timeline.blend == Blend::Max ? std::max(s, v) : std::min(1.0, s + v);
     }
   }
+  return samples;
+}
+
+const std::vector<double>& SampledValues(const Timeline& timeline, const Channel& channel,
+                                         std::vector<double>& scratch) {
+  if (channel.samples.size() == static_cast<size_t>(timeline.frame_count())) return channel.samples;
+  scratch = SampleChannel(timeline, channel);
+  return scratch;
+}
+
+void SampleTimeline(Timeline& timeline) {
+  for (Track& track : timeline.tracks)
+    for (Channel& channel : track.channels) channel.samples = SampleChannel(timeline, channel);
 }
 
 bool ParseChannelName(const std::string& name, int& au, Side& side) {

@@ -39,7 +39,9 @@ struct Channel {
   int au = 0;
   Side side = Side::None;
   std::vector<Curve> curves;
-  // Values sampled at the timeline's fps, frame i at time i / fps; size = Timeline::frame_count().
+  // Values sampled at the timeline's fps, frame i at time i / fps, size Timeline::frame_count();
+  // or empty: the compiler leaves them to the writers (SampledValues), since frames x channels
+  // doubles of a long script cost more to fill than everything else the compiler does.
   std::vector<double> samples;
 
   // "AU12_L", "AU12_R" or "AU26".
@@ -97,6 +99,11 @@ double EvaluateCurve(const Curve& curve, double t);
 // Value of a channel at time t: its curves combined by `blend`.
 double EvaluateChannel(const Channel& channel, double t, Blend blend);
 
+// One channel's values at every frame of `timeline` (frame i at time i / fps), from its curves.
+std::vector<double> SampleChannel(const Timeline& timeline, const Channel& channel);
+// The channel's stored samples when it has them for every frame, else SampleChannel into `scratch`.
+const std::vector<double>& SampledValues(const Timeline& timeline, const Channel& channel,
+                                         std::vector<double>& scratch);
 // Fills every channel's samples at the timeline's fps.
 void SampleTimeline(Timeline& timeline);
 

@@ -209,6 +209,7 @@ class JsonWriter {
 
 std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
   std::string out;
+  std::vector<double> scratch;  // One unsampled channel's values at a time.
   JsonWriter w(out);
   w.BeginObject();
   w.Member("blend", BlendName(timeline.blend));
@@ -248,7 +249,7 @@ std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
       if (with_samples) {
         w.Key("samples");
         w.BeginArray();
-        for (double v : c.samples) w.Value(Round6(v));
+        for (double v : SampledValues(timeline, c, scratch)) w.Value(Round6(v));
         w.EndArray();
       }
       w.Member("side", SideJson(c.side));
@@ -460,15 +461,21 @@ std::string TimelineToCsv(const Timeline& timeline) {
     }
   }
   out += '\n';
+  // A row per frame needs every channel's values at once: sample the unsampled ones up front.
+  size_t channel_count = 0;
+  for (const Track& track : timeline.tracks) channel_count += track.channels.size();
+  std::vector<std::vector<double>> scratch;
+  scratch.reserve(channel_count);  // The columns point into it: no reallocation.
+  std::vector<const std::vector<double>*> columns;
+  for (const Track& track : timeline.tracks)
+    for (const Channel& c : track.channels) {
+      scratch.emplace_back();
+      columns.push_back(&SampledValues(timeline, c, scratch.back()));
+    }
   const int frames = timeline.frame_count();
   for (int i = 0; i < frames; ++i) {
     out += fmt::format("{:.6f}", i / timeline.fps);
-    for (const Track& track : timeline.tracks) {
-      for (const Channel& c : track.channels) {
-        double v = static_cast<size_t>(i) < c.samples.size() ? c.samples[static_cast<size_t>(i)] : 0.0;
-        out += fmt::format(",{:.6f}", v);
-      }
-    }
+    for (const std::vector<double>* column : columns) out += fmt::format(",{:.6f}", (*column)[static_cast<size_t>(i)]);
     out += '\n';
   }
   return out;

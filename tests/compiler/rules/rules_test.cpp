@@ -131,7 +131,9 @@ TEST(Settings, DirectivesAreValidated) {
 TEST(Settings, FpsChangesTheSampling) {
   auto c = CompileString("@fps 60\n[smile] Hi.");
   EXPECT_EQ(c.result.timeline.fps, 60);
-  EXPECT_EQ(c.result.timeline.tracks[0].channels[0].samples.size(),
+  // The compiler leaves sampling to the writers; sampled, a channel has a value per 60 fps frame.
+  EXPECT_TRUE(c.result.timeline.tracks[0].channels[0].samples.empty());
+  EXPECT_EQ(SampleChannel(c.result.timeline, c.result.timeline.tracks[0].channels[0]).size(),
             static_cast<size_t>(c.result.timeline.frame_count()));
 }
 

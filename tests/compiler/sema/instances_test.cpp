@@ -54,7 +54,7 @@ TEST(Instances, PointEmblemStartsAtTheNextWord) {
   EXPECT_NEAR(t.duration, start + 2.0, 1e-12);
   EXPECT_EQ(t.frame_count(), static_cast<int>(std::floor((start + 2.0) * 30)) + 1);
   // Frame 60 (t = 2 s) lies in the apex: 0.8 exactly.
-  EXPECT_DOUBLE_EQ(track.channels[1].samples[60], 0.8);
+  EXPECT_DOUBLE_EQ(SampleChannel(t, track.channels[1])[60], 0.8);
 }
 
 TEST(Instances, ModifiersScaleShiftAndRetime) {
