@@ -4,6 +4,8 @@
 #   ./tools/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# npm fetches the Khronos glTF validator below; Debian's package only where no node is installed.
+if ! command -v npm >/dev/null; then export MIEN_EXTRA_PACKAGES="${MIEN_EXTRA_PACKAGES:-} npm"; fi
 source tools/deps.sh
 
 # The Khronos glTF validator (npm) checks every exported glTF; its tests are skipped without it.
@@ -13,5 +15,4 @@ if command -v npm >/dev/null && [ ! -d build/node/node_modules/gltf-validator ];
 fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
-# Tests labelled open-finding replay known, not yet fixed problems (docs/robustness.md).
-ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600 -LE open-finding -E OpenFinding_
+ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600

@@ -2,7 +2,8 @@
 #
 #  * As its own top-level project, with clang, libFuzzer, ASan and UBSan (tools/ci/fuzz.sh):
 #      cmake -S tests/fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++
-#    It pulls in the whole Mien tree (without its tests and benchmarks) compiled with
+#    It pulls in the whole Mien tree (without its benchmarks; with its tests when
+#    -DMIEN_FUZZ_WITH_TESTS=ON, as tools/ci/sanitize.sh does) compiled with
 #    -fsanitize=fuzzer-no-link,address,undefined and links one libFuzzer binary per target.
 #  * From tests/CMakeLists.txt (add_subdirectory(fuzz)) with the normal compiler: the test
 #    `fuzz_replay` runs every target over its seeds (tests/fuzz/seeds/<target>/) and every
@@ -12,7 +13,9 @@ set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json)
 # The runtime's loaders (built with -DMIEN_BUILD_RUNTIME=ON).
 set(MIEN_FUZZ_RUNTIME_TARGETS obj makehuman_target markers pc2 model)
 
-if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR)
+# Top level when configured on its own; not when the suite it pulls in (MIEN_FUZZ_WITH_TESTS)
+# comes back here through tests/CMakeLists.txt, inside the Mien project, for fuzz_replay.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR AND NOT PROJECT_NAME STREQUAL "Mien")
   cmake_minimum_required(VERSION 3.20)
   project(MienFuzz LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 17)
@@ -23,8 +26,15 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR)
   endif()
   get_filename_component(MIEN_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
   set(MIEN_FUZZ_SANITIZERS "address,undefined" CACHE STRING "Sanitizers next to libFuzzer")
-  set(MIEN_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  # With the test suite too, one clang build serves both CI jobs: the whole suite under ASan and
+  # UBSan (tools/ci/sanitize.sh) and the fuzzers (tools/ci/fuzz.sh). The extra coverage
+  # instrumentation costs the tests little; a second sanitizer build would cost CI minutes.
+  option(MIEN_FUZZ_WITH_TESTS "Also build and register the whole test suite" OFF)
+  set(MIEN_BUILD_TESTS ${MIEN_FUZZ_WITH_TESTS} CACHE BOOL "" FORCE)
   set(MIEN_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  if(MIEN_FUZZ_WITH_TESTS)
+    enable_testing()  # Here too, so ctest finds the suite from the top of this build tree.
+  endif()
   # The runtime's loaders are fuzzed only when its sources are there (fuzz.sh decides).
   option(MIEN_BUILD_RUNTIME "Build runtime/ and fuzz its loaders" OFF)
   # Every object file gets coverage instrumentation and the sanitizers; only the fuzz binaries
@@ -48,6 +58,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR)
       add_executable(${target}_fuzz targets/${target}_fuzz.cpp)
       target_include_directories(${target}_fuzz PRIVATE "${MIEN_ROOT}")
       target_link_libraries(${target}_fuzz PRIVATE mien_runtime)
+      target_compile_definitions(${target}_fuzz PRIVATE MIEN_FUZZ_STDLIB_DIR="${MIEN_ROOT}/stdlib")
       target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
     endforeach()
   endif()

@@ -22,6 +22,8 @@ if [[ -z "${FUZZ_RUNTIME:-}" ]]; then
   if [[ -f "$ROOT/runtime/CMakeLists.txt" ]]; then FUZZ_RUNTIME=ON; else FUZZ_RUNTIME=OFF; fi
 fi
 
+# clang with its sanitizer and libFuzzer runtimes (a Recommends of clang, so named here).
+MIEN_EXTRA_PACKAGES="${MIEN_EXTRA_PACKAGES:-} clang libclang-rt-14-dev" source "$ROOT/tools/deps.sh"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (Debian: clang-14)" >&2; exit 2; }
 if ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   echo "fuzz.sh: libFuzzer runtime not found (Debian: libclang-rt-14-dev)" >&2

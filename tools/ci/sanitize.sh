@@ -1,22 +1,26 @@
 #!/usr/bin/env bash
-# Builds the whole project with g++ and -DMIEN_SANITIZE=address,undefined into build-asan/ and runs
-# every test under AddressSanitizer, LeakSanitizer and UndefinedBehaviorSanitizer (any report
-# fails the test: the top-level CMakeLists.txt adds -fno-sanitize-recover=all).
+# Builds the whole project and its test suite with clang, AddressSanitizer and
+# UndefinedBehaviorSanitizer (plus libFuzzer's coverage instrumentation, so the same build tree
+# then serves tools/ci/fuzz.sh) and runs every test under ASan, LeakSanitizer and UBSan: any
+# report fails the test (-fno-sanitize-recover=all).
 #
 #   tools/ci/sanitize.sh                  # configure, build, ctest
 #   tools/ci/sanitize.sh -R limits        # extra arguments go to ctest
 #
-# Environment: SANITIZE_BUILD_DIR (default build-asan), SANITIZE_JOBS (default 2),
-# SANITIZE_SKIP_OPEN=1 leaves out tests of reported, unfixed findings (label open-finding).
+# Environment: SANITIZE_BUILD_DIR (default build-fuzz, the fuzzers' tree), SANITIZE_JOBS
+# (default 2).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
-BUILD="${SANITIZE_BUILD_DIR:-$ROOT/build-asan}"
+BUILD="${SANITIZE_BUILD_DIR:-$ROOT/build-fuzz}"
 JOBS="${SANITIZE_JOBS:-2}"
 
+# clang with its sanitizer and libFuzzer runtimes (a Recommends of clang, so named here).
+MIEN_EXTRA_PACKAGES="${MIEN_EXTRA_PACKAGES:-} clang libclang-rt-14-dev" source "$ROOT/tools/deps.sh"
+command -v clang++ >/dev/null || { echo "sanitize.sh: clang++ not found (Debian: clang)" >&2; exit 2; }
 echo "== configure ($BUILD)"
-cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMIEN_SANITIZE=address,undefined -DMIEN_BUILD_BENCH=OFF -DMIEN_BUILD_TESTS=ON >/dev/null
+cmake -S "$ROOT/tests/fuzz" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DMIEN_FUZZ_WITH_TESTS=ON -DMIEN_BUILD_RUNTIME=ON >/dev/null
 echo "== build"
 cmake --build "$BUILD" -j"$JOBS"
 
@@ -25,6 +29,5 @@ cmake --build "$BUILD" -j"$JOBS"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 ctest_args=(--output-on-failure -j"$JOBS")
-if [[ "${SANITIZE_SKIP_OPEN:-0}" == 1 ]]; then ctest_args+=(-LE open-finding); fi
 echo "== ctest"
 ctest --test-dir "$BUILD" "${ctest_args[@]}" "$@"
