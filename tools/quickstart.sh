@@ -2,7 +2,8 @@
 # The main job on the built-in defaults: install what is missing, build, compile a sample script
 # with the standard dictionary, and render it on the project's default face.
 #   ./tools/quickstart.sh [SCRIPT.mien]      (default: samples/hello.mien)
-# Output goes to out/: the timeline (JSON and CSV), an OBJ sequence and a PC2 point cache.
+# Output goes to out/: the timeline (JSON and CSV), an OBJ sequence and a PC2 point cache, and
+# with espeak-ng the speech as a WAV beside the timeline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source tools/deps.sh
@@ -18,7 +19,8 @@ echo "== mien lint $script"
 $mien lint "$script"
 echo "== mien compile $script -o out/$name.timeline.json"
 $mien compile "$script" -o "out/$name.timeline.json"
-$mien compile "$script" -o "out/$name.csv" --format csv
+$mien compile "$script" -o "out/$name.csv" --format csv --no-wav
 echo "== mien render out/$name.timeline.json (default face) -> out/$name/ and out/$name.pc2"
 $mien render "out/$name.timeline.json" --obj-dir "out/$name" --pc2 "out/$name.pc2"
-echo "done: out/$name.timeline.json, out/$name.csv, out/$name/*.obj, out/$name.pc2"
+echo "done: out/$name.timeline.json, out/$name.csv, out/$name/*.obj, out/$name.pc2" \
+  "$( [ -f "out/$name.timeline.wav" ] && echo "and the speech in out/$name.timeline.wav")"

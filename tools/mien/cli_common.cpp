@@ -21,7 +21,7 @@ void CommonOptions::Register(CLI::App& app, bool with_search) {
       ->capture_default_str();
   app.add_option("--color", color, "Colour diagnostics")->check(CLI::IsMember({"auto", "always", "never"}))->capture_default_str();
   if (with_search) {
-    app.add_option("--stdlib", stdlib_dir, "Folder of the standard library (default: $MIEN_STDLIB or the built-in one)");
+    app.add_option("--stdlib", stdlib_dir, "Folder of the standard library (default: $MIEN_STDLIB, the installed one, the source tree's)");
     app.add_option("-I,--include", include_dirs, "Extra folders where @import finds modules");
   }
 }

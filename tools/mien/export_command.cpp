@@ -35,7 +35,7 @@ std::optional<FileId> ReadInputFile(const std::string& path, SourceManager& sour
 // The AU -> ARKit mapping from `path`, or from the stdlib folder when `path` is empty.
 std::optional<interop::ArkitMapping> LoadMapping(const std::string& path, const std::string& stdlib_dir,
                                                  SourceManager& sources, Diagnostics& diagnostics) {
-  std::string file = !path.empty() ? path : (stdlib_dir.empty() ? DefaultStdlibDir() : stdlib_dir) + "/arkit_mapping.csv";
+  std::string file = !path.empty() ? path : ResolveStdlibDir(stdlib_dir) + "/arkit_mapping.csv";
   std::optional<FileId> id = ReadInputFile(file, sources, diagnostics);
   if (!id) return std::nullopt;
   return interop::ParseArkitMapping(*id, diagnostics);
