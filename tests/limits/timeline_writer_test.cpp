@@ -19,7 +19,7 @@ using nlohmann::json;
 
 double Round6(double x) { return std::round(x * 1e6) / 1e6; }
 
-// The previous TimelineToJson, verbatim.
+// The previous TimelineToJson, verbatim but for SampledValues (samples are no longer stored).
 std::string DomTimelineToJson(const Timeline& timeline, bool with_samples) {
   json doc;
   doc["format"] = "mien-timeline";
@@ -58,7 +58,8 @@ std::string DomTimelineToJson(const Timeline& timeline, bool with_samples) {
       json ch = {{"name", c.Name()}, {"au", c.au}, {"side", SideSuffix(c.side)}, {"curves", std::move(curves)}};
       if (with_samples) {
         json samples = json::array();
-        for (double v : c.samples) samples.push_back(Round6(v));
+        std::vector<double> scratch;  // Since 6f25d49 the writers sample channels left unsampled.
+        for (double v : SampledValues(timeline, c, scratch)) samples.push_back(Round6(v));
         ch["samples"] = std::move(samples);
       }
       channels.push_back(std::move(ch));
