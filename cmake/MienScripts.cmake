@@ -31,12 +31,6 @@ if(POLICY CMP0116)
   cmake_policy(SET CMP0116 NEW)
 endif()
 
-# The lint stamp is written by `touch` where there is one: `cmake -E touch` costs a CMake start-up
-# (about as much CPU as the lint itself) for each of possibly thousands of scripts.
-if(CMAKE_HOST_UNIX)
-  find_program(MIEN_TOUCH_EXECUTABLE touch)
-  mark_as_advanced(MIEN_TOUCH_EXECUTABLE)
-endif()
 
 function(mien_add_scripts target)
   cmake_parse_arguments(PARSE_ARGV 1 arg "LINT" "OUTPUT_DIR;FORMAT;STDLIB;PROJECT;OUT_VAR"
@@ -102,15 +96,9 @@ function(mien_add_scripts target)
   if(CMAKE_GENERATOR MATCHES "Ninja|Makefiles" OR
      (CMAKE_GENERATOR MATCHES "Xcode|Visual Studio" AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.21))
     set(use_depfile TRUE)
-  elseif(NOT arg_LINT)
+  else()
     message(WARNING "mien_add_scripts(${target}): the ${CMAKE_GENERATOR} generator takes no depfile; "
                     "scripts rebuild when they change, not when a module or timing file they read does")
-  endif()
-
-  if(MIEN_TOUCH_EXECUTABLE)
-    set(touch "${MIEN_TOUCH_EXECUTABLE}")
-  else()
-    set(touch "${CMAKE_COMMAND}" -E touch)
   endif()
 
   get_property(taken GLOBAL PROPERTY MIEN_SCRIPTS_OUTPUTS)
@@ -157,13 +145,19 @@ function(mien_add_scripts target)
     get_filename_component(out_dir "${out}" DIRECTORY)
     file(MAKE_DIRECTORY "${out_dir}")
     if(arg_LINT)
-      # `mien lint` writes no file; the stamp records a clean run. It has no --depfile yet, so
-      # a lint reruns on edits of the script, project file, timing file or mien, not of modules.
+      # `mien lint --stamp` writes the stamp on a clean run, and its depfile lists the modules
+      # and timing files read, so a lint reruns exactly when a compile of the script would.
+      set(depfile_args "")
+      set(stamp_args --stamp "${out}")
+      if(use_depfile)
+        set(depfile_args DEPFILE "${out}.d")
+        list(APPEND stamp_args --depfile "${out}.d")
+      endif()
       add_custom_command(
         OUTPUT "${out}"
-        COMMAND Mien::mien lint "${script_abs}" ${args} ${arg_OPTIONS}
-        COMMAND ${touch} "${out}"
+        COMMAND Mien::mien lint "${script_abs}" ${args} ${arg_OPTIONS} ${stamp_args}
         DEPENDS ${deps}
+        ${depfile_args}
         COMMENT "Linting Mien script ${rel} (${out_shown})"
         VERBATIM)
     else()

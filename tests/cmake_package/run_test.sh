@@ -121,8 +121,8 @@ run_consumer() {
   expect_rebuild "$bin" "$name: nothing changed"
 
   bump "$src/modules/crew/gestures.mien" "$bin/scenes/ship.json"
-  # Lint stamps do not follow modules: `mien lint` writes no depfile yet.
-  expect_rebuild "$bin" "$name: touched modules/crew/gestures.mien" "$(c ship)" "$(c wince)"
+  # Lint stamps follow the modules too (mien lint --depfile).
+  expect_rebuild "$bin" "$name: touched modules/crew/gestures.mien" "$(c ship)" "$(c wince)" "$(l ship)" "$(l wince)"
 
   bump "$src/scenes/ship.mien" "$bin/scenes/ship.json"
   expect_rebuild "$bin" "$name: touched scenes/ship.mien" "$(c ship)" "$(l ship)"
@@ -131,7 +131,7 @@ run_consumer() {
   cp "$bin/scenes/greeting.json" "$work/$name/greeting.before.json"
   sed -i 's/"start": 0.30/"start": 0.20/' "$src/scenes/greeting.words.json"
   bump "$src/scenes/greeting.words.json" "$bin/scenes/greeting.json"
-  expect_rebuild "$bin" "$name: edited scenes/greeting.words.json" "$(c greeting)" "$csv"
+  expect_rebuild "$bin" "$name: edited scenes/greeting.words.json" "$(c greeting)" "$csv" "$(l greeting)"
   if cmp -s "$bin/scenes/greeting.json" "$work/$name/greeting.before.json"; then
     fail "$name: greeting.json did not change with its timing file"
   fi
@@ -159,7 +159,8 @@ run_consumer installed "$prefix/bin/mien" "$prefix/share/mien/stdlib" -DCMAKE_PR
 # that load the whole stdlib (not wince.mien), and a new mien rebuilds everything.
 bin=$work/installed/build
 bump "$prefix/share/mien/stdlib/emotions.mien" "$bin/scenes/ship.json"
-expect_rebuild "$bin" "installed: touched share/mien/stdlib/emotions.mien" "$(c greeting)" "$(c ship)" "$(c aligned)" "$csv"
+expect_rebuild "$bin" "installed: touched share/mien/stdlib/emotions.mien" "$(c greeting)" "$(c ship)" "$(c aligned)" "$csv" \
+  "$(l greeting)" "$(l ship)" "$(l aligned)"
 bump "$prefix/bin/mien" "$bin/scenes/ship.json"
 expect_rebuild "$bin" "installed: touched bin/mien" \
   "$(c greeting)" "$(c ship)" "$(c wince)" "$(c aligned)" "$csv" "$(l greeting)" "$(l ship)" "$(l wince)" "$(l aligned)"

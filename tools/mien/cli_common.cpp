@@ -58,6 +58,21 @@ void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& optio
   std::cerr << RenderText(diagnostics, render);
 }
 
+std::string DepfileText(const std::string& target, const std::vector<std::string>& files) {
+  auto escape = [](const std::string& path) {
+    std::string out;
+    for (char c : path) {
+      if (c == ' ' || c == '#') out += '\\';
+      if (c == '$') out += '$';
+      out += c;
+    }
+    return out;
+  };
+  std::string text = escape(target) + ":";
+  for (const std::string& f : files) text += " \\\n  " + escape(f);
+  return text + "\n";
+}
+
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string& error) {
   namespace fs = std::filesystem;
   fs::path target(path);

@@ -35,4 +35,8 @@ void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& optio
 // On failure returns false and sets `error`.
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string& error);
 
+// A Makefile-style depfile (Ninja and Make read it): "target: file..." with spaces, '#' and '$'
+// escaped, one file per continuation line.
+std::string DepfileText(const std::string& target, const std::vector<std::string>& files);
+
 }  // namespace mien::cli

@@ -72,9 +72,7 @@ class CompileCommand : public Command {
         diagnostics.EmitForPath(DiagKind::OutputNotWritable, wav_path, error);
 #endif
       if (!depfile_.empty() && !diagnostics.has_errors()) {
-        std::string deps = fmt::format("{}:", Escape(output_));
-        for (const std::string& f : result.files_read) deps += " \\\n  " + Escape(f);
-        deps += "\n";
+        std::string deps = DepfileText(output_, result.files_read);
         if (!WriteFileAtomically(depfile_, deps, error)) diagnostics.EmitForPath(DiagKind::OutputNotWritable, depfile_, error);
       }
     }
@@ -90,17 +88,6 @@ class CompileCommand : public Command {
     if (output_ == "-") return "";
     std::string path = std::filesystem::path(output_).replace_extension(".wav").string();
     return path == output_ ? path + ".wav" : path;
-  }
-
-  // Makefile depfile escaping of spaces and '#'.
-  static std::string Escape(const std::string& path) {
-    std::string out;
-    for (char c : path) {
-      if (c == ' ' || c == '#') out += '\\';
-      if (c == '$') out += '$';
-      out += c;
-    }
-    return out;
   }
 
   std::string input_, output_, format_ = "json", timing_, project_, depfile_;

@@ -1,4 +1,7 @@
-// `mien lint FILE...`: every diagnostic for each script, no output files.
+// `mien lint FILE...`: every diagnostic for each script; for build systems, a stamp file on a clean
+// run and a depfile naming every file the script read.
+#include <algorithm>
+
 #include "compiler/driver/compile.h"
 #include "tools/mien/cli_common.h"
 #include "tools/mien/command.h"
@@ -20,6 +23,8 @@ class LintCommand : public Command {
         ->check(CLI::Range(80, 450));
     app.add_option("-W,--rule", rules_, "Rule severity, NAME=off|note|warning|error (repeatable)");
     app.add_flag("--werror", werror_, "Treat warnings as errors");
+    app.add_option("--stamp", stamp_, "Write this (empty) file when the scripts pass, for build systems");
+    app.add_option("--depfile", depfile_, "With --stamp: write a Makefile-style depfile for it listing every file read");
     common_.Register(app);
   }
 
@@ -51,14 +56,32 @@ class LintCommand : public Command {
       }
       options.rules.emplace_back(name, severity);
     }
+    if (!depfile_.empty() && stamp_.empty()) {
+      diagnostics.EmitForPath(DiagKind::BadDirectiveValue, "--depfile", "needs --stamp: the depfile names the stamp's inputs");
+      PrintDiagnostics(diagnostics, common_);
+      return kExitUsage;
+    }
+    std::vector<std::string> files_read;
     for (const std::string& input : inputs_) {
       // Each script gets its own policy: @rule lines of one file must not leak into the next.
       Diagnostics one(sources);
-      CompileFile(input, options, sources, one);
+      CompileResult result = CompileFile(input, options, sources, one);
+      files_read.insert(files_read.end(), result.files_read.begin(), result.files_read.end());
       for (const Diagnostic& d : one.all()) Append(diagnostics, d);
     }
+    const bool failed = diagnostics.has_errors() || (werror_ && diagnostics.warning_count() > 0);
+    if (!failed && !stamp_.empty()) {
+      // Depfile first: a stamp without its depfile would let the build skip a needed rerun.
+      std::sort(files_read.begin(), files_read.end());
+      files_read.erase(std::unique(files_read.begin(), files_read.end()), files_read.end());
+      std::string error;
+      if (!depfile_.empty() && !WriteFileAtomically(depfile_, DepfileText(stamp_, files_read), error))
+        diagnostics.EmitForPath(DiagKind::OutputNotWritable, depfile_, error);
+      else if (!WriteFileAtomically(stamp_, "", error))
+        diagnostics.EmitForPath(DiagKind::OutputNotWritable, stamp_, error);
+    }
     PrintDiagnostics(diagnostics, common_);
-    if (diagnostics.has_errors() || (werror_ && diagnostics.warning_count() > 0)) return kExitInputError;
+    if (failed || diagnostics.has_errors()) return kExitInputError;
     return kExitOk;
   }
 
@@ -72,7 +95,7 @@ class LintCommand : public Command {
   }
 
   std::vector<std::string> inputs_, rules_;
-  std::string project_, timing_;
+  std::string project_, timing_, stamp_, depfile_;
   bool werror_ = false;
   std::string speech_ = "auto", voice_;
   int wpm_ = 0;
