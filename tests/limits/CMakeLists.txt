@@ -28,4 +28,6 @@ target_link_libraries(limits_alloc_tests PRIVATE mien_compiler GTest::gtest GTes
 target_compile_definitions(limits_alloc_tests PRIVATE MIEN_LIMITS_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")
 target_compile_options(limits_alloc_tests PRIVATE ${MIEN_WARNINGS})
 add_test(NAME limits_alloc_tests COMMAND limits_alloc_tests)
-set_tests_properties(limits_alloc_tests PROPERTIES TIMEOUT 120 LABELS limits)
+# Under LeakSanitizer: the ANTLR runtime's own leak on allocation failure is suppressed (the file says why).
+set_tests_properties(limits_alloc_tests PROPERTIES TIMEOUT 120 LABELS limits
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/antlr_oom.supp:print_suppressions=0")
