@@ -118,10 +118,12 @@ long long Deformer::stored_products() const {
   return total;
 }
 
-// Vertices per block of Apply: 1,024 x 12 B of output stay in L1 while every field touching the
-// block adds to it, so a mesh larger than the caches streams each field and the output once per
-// frame instead of re-reading the output once per unit.
-constexpr int kApplyBlock = 1024;
+// Vertices per block of Apply: 16,384 x 12 B = 192 KB of output stay in L2 while every field
+// touching the block adds to it, so a mesh larger than the caches streams each field and the
+// output once per frame instead of re-reading the output once per unit. Measured by
+// bench/deform_bench on a 4.3 M-vertex mesh: 1,024 -> 0.40, 8,192 -> 0.59, 16,384 -> 0.68 of
+// the copy bandwidth (longer runs per field keep the hardware prefetchers going).
+constexpr int kApplyBlock = 16384;
 
 void Deformer::Apply(const std::vector<double>& tau, float* out) const {
   const Impl& m = *impl_;

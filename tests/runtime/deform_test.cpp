@@ -62,11 +62,11 @@ TEST(Deform, MatchesTheNaiveEvaluation) {
   }
 }
 
-// Apply works block by block (1,024 vertices): fields that start, end or lie inside a block, and
-// rotations crossing blocks, give the same positions as the naive evaluation on a 10,201-vertex grid.
+// Apply works block by block (16,384 vertices): fields that start, end or lie inside a block, and
+// rotations crossing blocks, give the same positions as the naive evaluation on a 25,921-vertex grid.
 TEST(Deform, MatchesTheNaiveEvaluationAcrossBlocks) {
   AuModel model = TwoUnits();
-  Positions grid = Grid(101);
+  Positions grid = Grid(161);
   Deformer deformer(model, grid);
   std::vector<float> out(3 * grid.rows());
   const std::vector<double> tau = {0.8, 0.6, 1};
@@ -77,7 +77,7 @@ TEST(Deform, MatchesTheNaiveEvaluationAcrossBlocks) {
   for (Eigen::Index i = 0; i < grid.rows(); ++i)
     for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(out[3 * i + k] - naive(i, k)));
   EXPECT_LT(worst, 1e-4);  // As above: float storage plus truncation.
-  EXPECT_GT(deformer.stored_products(), 2 * 1024);  // The fields span several blocks.
+  EXPECT_GT(deformer.stored_products(), 2 * 16384);  // The fields cross the block boundary.
 }
 
 TEST(Deform, LinearUnitsAddAndRotationComesAfter) {
