@@ -205,8 +205,10 @@ class AstBuilder {
 
  private:
   SourceRange RangeOf(antlr4::Token* start, antlr4::Token* stop) const {
-    if (!start) return {script_.file, 0, 0};
-    if (!stop || stop->getStopIndex() < start->getStartIndex() || stop->getType() == antlr4::Token::EOF)
+    // Error recovery conjures missing tokens with INVALID_INDEX positions (stop + 1 would wrap to 0).
+    if (!start || start->getStartIndex() == INVALID_INDEX) return {script_.file, 0, 0};
+    if (!stop || stop->getStopIndex() == INVALID_INDEX || stop->getStopIndex() < start->getStartIndex() ||
+        stop->getType() == antlr4::Token::EOF)
       stop = start;
     if (start->getType() == antlr4::Token::EOF) {
       uint32_t at = offsets_.Byte(start->getStartIndex());

@@ -139,6 +139,18 @@ TEST(Parse, AtStartsADirectiveOnlyAtTheStartOfALine) {
             (std::vector<std::string>{"Mail", "me", "at", "ann", "example.com", "noon", "fps", "30"}));
 }
 
+// A span head without ':' gets a conjured COLON from error recovery, whose position is
+// INVALID_INDEX: the emblem's range must stay inside the file (fuzz finding, module target).
+TEST(Parse, UnclosedSpanHeadKeepsAValidRange) {
+  auto p = ParseText("# x\n{hap of the same speaker.\nANNA: Hi.\n");
+  ASSERT_FALSE(p->script.emblems.empty());
+  for (const EmblemUse& e : p->script.emblems) {
+    EXPECT_LE(e.range.begin, e.range.end);
+    EXPECT_LE(e.range.end, 48u);
+  }
+  EXPECT_EQ(p->script.emblems[0].range.begin, 4u);  // The '{'.
+}
+
 TEST(Parse, UnclosedEmblemIsReportedAndTheNextLineStillParses) {
   auto p = ParseText("Hello [smile there\nBye [nod] now.");
   EXPECT_EQ(p->Messages(), "1:19 E0102 the emblem is not closed: ']' expected before the end of the line\n");
