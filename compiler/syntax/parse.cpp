@@ -182,28 +182,58 @@ bool IsPausePunct(const std::string& p) {
 class AstBuilder {
  public:
   AstBuilder(Script& script, Diagnostics& diagnostics, const OffsetMap& offsets, antlr4::CommonTokenStream& tokens)
-      : script_(script), diagnostics_(diagnostics), offsets_(offsets), tokens_(tokens) {
+      : script_(script), diagnostics_(diagnostics), offsets_(offsets), tokens_(tokens),
+        source_(diagnostics.sources().file(script.file).text()) {
     script_.speakers.push_back("main");
     script_.turn_speaker.push_back(0);
     script_.turn_ranges.push_back(SourceRange{script_.file, 0, 0});
   }
 
   void Build(MienParser::FileContext* file) {
-    for (MienParser::ElementContext* element : file->element()) {
-      if (auto* d = element->directive()) {
-        Directive(d);
-      } else if (auto* t = element->textItem()) {
-        TextItem(t, /*top_level=*/true);
-      } else if (element->NEWLINE()) {
-        Newline(element->NEWLINE()->getSymbol());
-      } else if (auto* s = element->stray()) {
-        Stray(s->getStart());
-      }
-    }
+    for (MienParser::ElementContext* element : file->element()) Element(element);
     EndTurn();
   }
 
  private:
+  // An element's alternatives differ in their first token, so that token picks the one getter to
+  // ask (each generated getter scans the children with a dynamic_cast). Error recovery can leave
+  // an element without the expected child; then every getter is asked, as the grammar lists them.
+  void Element(MienParser::ElementContext* element) {
+    switch (element->getStart()->getType()) {
+      case MienLexer::AT:
+        if (auto* d = element->directive()) return Directive(d);
+        break;
+      case MienLexer::NEWLINE:
+        if (auto* n = element->NEWLINE()) return Newline(n->getSymbol());
+        break;
+      case MienLexer::STRAY_RBRACK:
+      case MienLexer::RBRACE:
+        if (auto* s = element->stray()) return Stray(s->getStart());
+        break;
+      default:
+        if (auto* t = element->textItem()) return TextItem(t, /*top_level=*/true);
+        break;
+    }
+    if (auto* d = element->directive()) {
+      Directive(d);
+    } else if (auto* t = element->textItem()) {
+      TextItem(t, /*top_level=*/true);
+    } else if (element->NEWLINE()) {
+      Newline(element->NEWLINE()->getSymbol());
+    } else if (auto* s = element->stray()) {
+      Stray(s->getStart());
+    }
+  }
+
+  // The token's text as written: the source bytes it spans (cheaper than ANTLR's getText(), which
+  // converts from its UTF-32 buffer).
+  std::string TextOf(antlr4::Token* token) const {
+    // Tokens conjured by error recovery ("<missing IDENT>") and EOF have no source bytes.
+    if (token->getStartIndex() == INVALID_INDEX || token->getType() == antlr4::Token::EOF) return token->getText();
+    SourceRange r = RangeOf(token, token);
+    return source_.substr(r.begin, r.end - r.begin);
+  }
+
   SourceRange RangeOf(antlr4::Token* start, antlr4::Token* stop) const {
     // Error recovery conjures missing tokens with INVALID_INDEX positions (stop + 1 would wrap to 0).
     if (!start || start->getStartIndex() == INVALID_INDEX) return {script_.file, 0, 0};
@@ -222,7 +252,7 @@ class AstBuilder {
   ValueToken Value(antlr4::Token* token) const {
     ValueToken v;
     v.range = RangeOf(token, token);
-    v.text = token->getText();
+    v.text = TextOf(token);
     switch (token->getType()) {
       case MienLexer::STRING: v.kind = ValueToken::Kind::String; v.text = Unquote(v.text); break;
       case MienLexer::NUMBER: v.kind = ValueToken::Kind::Number; break;
@@ -241,7 +271,7 @@ class AstBuilder {
     mien::Directive d;
     d.range = RangeOf(ctx->getStart(), ctx->block() ? ctx->block()->getStop() : ctx->getStop());
     if (auto* name = ctx->IDENT(); name && !Missing(name)) {
-      d.name = name->getText();
+      d.name = TextOf(name->getSymbol());
       d.name_range = RangeOf(name);
     } else {
       // "@" alone: the parser already reported it; name the '@' itself so later passes can point at it.
@@ -252,7 +282,7 @@ class AstBuilder {
       d.has_block = true;
       for (auto* f : block->field()) {
         Field field;
-        field.key = f->IDENT()->getText();
+        field.key = TextOf(f->IDENT()->getSymbol());
         field.key_range = RangeOf(f->IDENT());
         field.range = RangeOf(f);
         for (auto* arg : f->arg()) field.values.push_back(Value(arg->getStart()));
@@ -318,7 +348,7 @@ class AstBuilder {
     return static_cast<int>(script_.speakers.size() - 1);
   }
 
-  void Word(antlr4::Token* token) { Word(token, token->getText(), RangeOf(token, token)); }
+  void Word(antlr4::Token* token) { Word(token, TextOf(token), RangeOf(token, token)); }
 
   void Word(antlr4::Token*, std::string text, SourceRange range) {
     StartTurnIfBlank();
@@ -342,9 +372,11 @@ class AstBuilder {
 
   void TextItem(MienParser::TextItemContext* ctx, bool top_level) {
     antlr4::Token* token = ctx->getStart();
-    if (ctx->SPEAKER()) {
+    // The alternatives differ in their first token (see Element), so its type names the one taken.
+    const size_t type = token->getType();
+    if (type == MienLexer::SPEAKER) {
       if (top_level && !line_has_content_ && open_spans_.empty()) {
-        std::string name = token->getText();
+        std::string name = TextOf(token);
         name.pop_back();  // the ':'
         blank_pending_ = false;
         NewTurn(SpeakerIndex(name), RangeOf(token, token));
@@ -353,7 +385,7 @@ class AstBuilder {
         return;
       }
       // Mid-line "OK:" is just a word and a colon.
-      std::string text = token->getText();
+      std::string text = TextOf(token);
       SourceRange range = RangeOf(token, token);
       Word(token, text.substr(0, text.size() - 1), SourceRange{range.file, range.begin, range.end - 1});
       SpeechToken pause;
@@ -361,10 +393,10 @@ class AstBuilder {
       pause.text = ":";
       pause.range = SourceRange{range.file, range.end - 1, range.end};
       script_.speech.push_back(std::move(pause));
-    } else if (ctx->WORD()) {
+    } else if (type == MienLexer::WORD) {
       Word(token);
-    } else if (ctx->PUNCT()) {
-      std::string p = token->getText();
+    } else if (type == MienLexer::PUNCT) {
+      std::string p = TextOf(token);
       if (IsPausePunct(p) && !(p == "." && AfterAbbreviation(token->getTokenIndex()))) {
         SpeechToken pause;
         pause.kind = SpeechToken::Kind::Pause;
@@ -376,20 +408,20 @@ class AstBuilder {
         if (p == "." || p == "!" || p == "?" || p == "\u2026") pending_points_.clear();
       }
       script_.has_dialogue = true;
-    } else if (ctx->ESCAPE()) {
+    } else if (type == MienLexer::ESCAPE) {
       script_.has_dialogue = true;
-    } else if (ctx->EMOTICON() && IsWordToken(token->getTokenIndex(), -1)) {
+    } else if (type == MienLexer::EMOTICON && IsWordToken(token->getTokenIndex(), -1)) {
       // "note:(1)" or "x:D": glued to a word it is punctuation, not a face.
       script_.has_dialogue = true;
-    } else if (ctx->EMOTICON()) {
+    } else if (type == MienLexer::EMOTICON) {
       StartTurnIfBlank();
       EmblemUse use;
       use.form = EmblemUse::Form::Emoticon;
-      use.refs.push_back(ValueToken{ValueToken::Kind::String, token->getText(), RangeOf(token, token)});
+      use.refs.push_back(ValueToken{ValueToken::Kind::String, TextOf(token), RangeOf(token, token)});
       use.range = RangeOf(token, token);
       Attach(std::move(use), /*is_point=*/true);
       script_.has_dialogue = true;
-    } else if (auto* point = ctx->pointEmblem()) {
+    } else if (auto* point = type == MienLexer::LBRACK ? ctx->pointEmblem() : nullptr) {
       StartTurnIfBlank();
       EmblemUse use;
       use.form = EmblemUse::Form::Point;
@@ -400,7 +432,7 @@ class AstBuilder {
                         point->RBRACK() && IsWordToken(point->RBRACK()->getSymbol()->getTokenIndex(), +1);
       Attach(std::move(use), true);
       script_.has_dialogue = true;
-    } else if (auto* span = ctx->span()) {
+    } else if (auto* span = type == MienLexer::LBRACE ? ctx->span() : nullptr) {
       StartTurnIfBlank();
       EmblemUse use;
       use.form = EmblemUse::Form::Span;
@@ -411,7 +443,10 @@ class AstBuilder {
       int index = Attach(std::move(use), false);
       open_spans_.push_back(index);
       for (auto* item : span->spanItem()) {
-        if (auto* t = item->textItem()) TextItem(t, false);
+        size_t first = item->getStart()->getType();
+        if (first == MienLexer::NEWLINE && item->NEWLINE()) Newline(item->NEWLINE()->getSymbol());
+        else if (first == MienLexer::STRAY_RBRACK && item->STRAY_RBRACK()) Stray(item->getStart());
+        else if (auto* t = item->textItem()) TextItem(t, false);
         else if (item->NEWLINE()) Newline(item->NEWLINE()->getSymbol());
         else if (item->STRAY_RBRACK()) Stray(item->getStart());
       }
@@ -430,7 +465,7 @@ class AstBuilder {
   // Is the token before `index` a word like "e.g", "Mr" or "etc" that owns the dot that follows it?
   bool AfterAbbreviation(size_t index) const {
     if (index == 0 || !IsWordToken(index, -1)) return false;
-    std::string word = tokens_.get(index - 1)->getText();
+    std::string word = TextOf(tokens_.get(index - 1));
     for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     static const char* kAbbreviations[] = {"e.g", "i.e", "etc", "mr", "mrs", "ms", "dr", "prof", "vs", "cf", "st", "approx"};
     for (const char* a : kAbbreviations) {
@@ -455,7 +490,7 @@ class AstBuilder {
       RawModifier mod;
       mod.range = RangeOf(m);
       if (m->EQ()) {
-        mod.key = m->IDENT()->getText();
+        mod.key = TextOf(m->IDENT()->getSymbol());
         mod.key_range = RangeOf(m->IDENT());
       }
       if (m->value()) mod.value = Value(m->value()->getStart());
@@ -478,6 +513,7 @@ class AstBuilder {
   Diagnostics& diagnostics_;
   const OffsetMap& offsets_;
   antlr4::CommonTokenStream& tokens_;
+  const std::string& source_;
   int current_speaker_ = 0;
   int turn_ = 0;
   int word_count_ = 0;
@@ -514,12 +550,22 @@ void CollectPragmas(antlr4::CommonTokenStream& tokens, const OffsetMap& offsets,
   }
 }
 
-// Checks limits on the token stream before the (recursive) parser sees it.
+// How many tokens of the kinds the AST keeps, so its vectors are allocated once.
+struct TokenCounts {
+  size_t words = 0;   // WORD and SPEAKER (a mid-line "OK:" is a word too).
+  size_t speech = 0;  // Words, punctuation and newlines (turn breaks).
+  size_t emblems = 0;
+};
+
+// Checks limits on the token stream before the (recursive) parser sees it, counting as it goes.
 bool WithinLimits(antlr4::CommonTokenStream& tokens, const OffsetMap& offsets, FileId file, const ParseLimits& limits,
-                  Diagnostics& diagnostics) {
+                  Diagnostics& diagnostics, TokenCounts& counts) {
   int depth = 0, emblems = 0;
   for (antlr4::Token* token : tokens.getTokens()) {
     size_t type = token->getType();
+    if (type == MienLexer::WORD || type == MienLexer::SPEAKER) ++counts.words;
+    if (type == MienLexer::WORD || type == MienLexer::SPEAKER || type == MienLexer::PUNCT || type == MienLexer::NEWLINE)
+      ++counts.speech;
     if (type == MienLexer::LBRACE) {
       if (++depth > limits.max_nesting) {
         uint32_t at = offsets.Byte(token->getStartIndex());
@@ -539,6 +585,7 @@ bool WithinLimits(antlr4::CommonTokenStream& tokens, const OffsetMap& offsets, F
       }
     }
   }
+  counts.emblems = static_cast<size_t>(emblems);
   return true;
 }
 
@@ -587,7 +634,8 @@ Script Parse(FileId file_id, Diagnostics& diagnostics, const ParseLimits& limits
   lexer.removeErrorListeners();  // Every character has a token rule, so the lexer cannot fail.
   antlr4::CommonTokenStream tokens(&lexer);
   tokens.fill();
-  if (!WithinLimits(tokens, offsets, file_id, limits, diagnostics)) {
+  TokenCounts counts;
+  if (!WithinLimits(tokens, offsets, file_id, limits, diagnostics, counts)) {
     script.parse_failed = true;
     return script;
   }
@@ -600,6 +648,9 @@ Script Parse(FileId file_id, Diagnostics& diagnostics, const ParseLimits& limits
     diagnostics.Emit(DiagKind::TooManyErrors, {file_id, 0, 0},
                      fmt::format("{} more syntax errors were not reported", listener.count() - limits.max_syntax_errors));
   }
+  script.speech.reserve(counts.speech);
+  script.word_turn.reserve(counts.words);
+  script.emblems.reserve(counts.emblems);
   AstBuilder builder(script, diagnostics, offsets, tokens);
   builder.Build(tree);
   CollectPragmas(tokens, offsets, script, file);
