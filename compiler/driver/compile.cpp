@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <fmt/format.h>
 
@@ -209,6 +212,17 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
   result.timeline = Codegen(script, instances, words, settings, &sources.file(file));
   result.produced = true;
   return result;
+}
+
+void KeepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  // By default glibc trims the heap's free top and moves its mmap threshold with each large free;
+  // after a big parse that returns the pages, and the next parse faults them in again (5,000
+  // faults per 1 MB compile, as much CPU as the passes themselves on a VM). Fixed thresholds: the
+  // top is trimmed only beyond 512 MiB, blocks from 32 MiB (glibc's maximum) are mmapped.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
 }
 
 CompileResult CompileFile(const std::string& path, const CompileOptions& options, SourceManager& sources,

@@ -58,4 +58,10 @@ CompileResult CompileFile(const std::string& path, const CompileOptions& options
 CompileResult CompileText(const std::string& path, std::string text, const CompileOptions& options,
                           SourceManager& sources, Diagnostics& diagnostics);
 
+// Sets glibc's allocator up for a process that compiles many or large scripts: freed memory is
+// kept for the next script instead of being returned to the system and faulted in again (a
+// 1 MB script's parse tree is some 250 MB of small blocks; see docs/performance.md). The `mien`
+// tool calls it at start; a host embedding the compiler decides for itself. No-op without glibc.
+void KeepFreedMemoryForReuse();
+
 }  // namespace mien

@@ -3,9 +3,11 @@
 #include <iostream>
 #include <new>
 
+#include "compiler/driver/compile.h"
 #include "tools/mien/command.h"
 
 int main(int argc, char** argv) {
+  mien::KeepFreedMemoryForReuse();  // `mien lint` of many scripts reuses one script's pages for the next.
   CLI::App app{"Mien: scripted facial animation. Compile emblem scripts to AU timelines, lint them, "
                "fit and render the parametric face model."};
   app.require_subcommand(1);
