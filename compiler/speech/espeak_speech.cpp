@@ -1,4 +1,5 @@
-// SynthesizeSpeech over espeak-ng's synchronous API.
+// SynthesizeSpeech over espeak-ng's synchronous API, opened with dlopen on first use.
+#include <dlfcn.h>
 #include <espeak-ng/speak_lib.h>
 #include <pthread.h>
 #include <sys/mman.h>
@@ -6,9 +7,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <new>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -16,6 +19,62 @@
 
 namespace mien {
 namespace {
+
+// The espeak-ng functions Mien calls. The library is opened on first use rather than linked:
+// it pulls in some thirty others (PulseAudio, ALSA, X11, codecs) that every `mien` process would
+// otherwise map and relocate at start, speech or not (docs/performance.md); and a `mien` on a
+// machine without espeak-ng still runs, timing words by the text model (W0406).
+struct EspeakApi {
+  decltype(&espeak_Initialize) Initialize = nullptr;
+  decltype(&espeak_SetSynthCallback) SetSynthCallback = nullptr;
+  decltype(&espeak_SetVoiceByName) SetVoiceByName = nullptr;
+  decltype(&espeak_SetVoiceByProperties) SetVoiceByProperties = nullptr;
+  decltype(&espeak_ListVoices) ListVoices = nullptr;
+  decltype(&espeak_SetParameter) SetParameter = nullptr;
+  decltype(&espeak_Synth) Synth = nullptr;
+  decltype(&espeak_Info) Info = nullptr;
+};
+
+// $MIEN_ESPEAK_LIBRARY names another build of the library (a path or a soname).
+const char* EspeakLibraryName() {
+  const char* name = std::getenv("MIEN_ESPEAK_LIBRARY");
+  return name && *name ? name : MIEN_ESPEAK_SONAME;
+}
+
+// The library's functions, loaded once per process; nullptr with `error` when it cannot be loaded.
+const EspeakApi* LoadEspeak(std::string& error) {
+  static EspeakApi api;
+  static std::string load_error;
+  static bool tried = false;
+  if (!tried) {
+    tried = true;
+    const char* name = EspeakLibraryName();
+    void* library = dlopen(name, RTLD_NOW | RTLD_LOCAL);  // Never closed: its thread outlives any caller.
+    const char* missing = nullptr;
+    auto bind = [&](auto& function, const char* symbol) {
+      function = library ? reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(library, symbol)) : nullptr;
+      if (library && !function && !missing) missing = symbol;
+    };
+    bind(api.Initialize, "espeak_Initialize");
+    bind(api.SetSynthCallback, "espeak_SetSynthCallback");
+    bind(api.SetVoiceByName, "espeak_SetVoiceByName");
+    bind(api.SetVoiceByProperties, "espeak_SetVoiceByProperties");
+    bind(api.ListVoices, "espeak_ListVoices");
+    bind(api.SetParameter, "espeak_SetParameter");
+    bind(api.Synth, "espeak_Synth");
+    bind(api.Info, "espeak_Info");
+    if (!library) {
+      load_error = fmt::format("espeak-ng could not start: cannot load {} (install libespeak-ng1)", name);
+    } else if (missing) {
+      load_error = fmt::format("espeak-ng could not start: {} has no function {}", name, missing);
+    }
+  }
+  if (!load_error.empty()) {
+    error = load_error;
+    return nullptr;
+  }
+  return &api;
+}
 
 // espeak-ng keeps its voice, rate and callback in globals: one synthesis at a time.
 std::mutex& EspeakMutex() {
@@ -67,7 +126,7 @@ bool RoomToStart() {
 }
 
 // espeak_Initialize once per process; its sample rate, or 0 with `error` when it cannot start.
-int Initialise(std::string& error) {
+int Initialise(const EspeakApi& espeak, std::string& error) {
   static int sample_rate = -2;
   if (sample_rate == -2) {
     if (!RoomToStart()) {
@@ -75,8 +134,8 @@ int Initialise(std::string& error) {
       return 0;  // Not remembered: it may fit later.
     }
     // DONT_EXIT: a missing espeak-ng-data must be an error here, not exit() inside the library.
-    sample_rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
-    if (sample_rate > 0) espeak_SetSynthCallback(Collect);
+    sample_rate = espeak.Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
+    if (sample_rate > 0) espeak.SetSynthCallback(Collect);
   }
   if (sample_rate <= 0) {
     error = "espeak-ng could not start (is espeak-ng-data installed, or ESPEAK_DATA_PATH set?)";
@@ -94,16 +153,16 @@ bool SameText(const char* a, const std::string& b) {
 
 // espeak_SetVoiceByName matches voice names and file names ("en-us" is the file en-US), but
 // many voices are known by their language only ("en-gb" is the file "en"): try both.
-bool SelectVoice(const std::string& name) {
-  if (espeak_SetVoiceByName(name.c_str()) == EE_OK) return true;
-  const espeak_VOICE** voices = espeak_ListVoices(nullptr);
+bool SelectVoice(const EspeakApi& espeak, const std::string& name) {
+  if (espeak.SetVoiceByName(name.c_str()) == EE_OK) return true;
+  const espeak_VOICE** voices = espeak.ListVoices(nullptr);
   for (int i = 0; voices && voices[i]; ++i) {
     // `languages` is a list of (priority byte, name, NUL), ended by a zero priority.
     for (const char* p = voices[i]->languages; p && *p; p += std::strlen(p + 1) + 2) {
       if (SameText(p + 1, name) || SameText(voices[i]->name, name)) {
         espeak_VOICE spec{};
         spec.languages = p + 1;
-        return espeak_SetVoiceByProperties(&spec) == EE_OK;
+        return espeak.SetVoiceByProperties(&spec) == EE_OK;
       }
     }
   }
@@ -127,21 +186,22 @@ SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const S
   }
   std::lock_guard<std::mutex> lock(EspeakMutex());
   std::string error;
-  const int rate = Initialise(error);
+  const EspeakApi* espeak = LoadEspeak(error);
+  const int rate = espeak ? Initialise(*espeak, error) : 0;
   if (rate == 0) {
     diagnostics.Emit(DiagKind::SpeechUnavailable, voice.name_range, error);
     return out;
   }
   out.sample_rate = rate;
-  out.engine = std::string("espeak-ng ") + espeak_Info(nullptr);
-  if (voice.name.empty() || !SelectVoice(voice.name)) {
+  out.engine = std::string("espeak-ng ") + espeak->Info(nullptr);
+  if (voice.name.empty() || !SelectVoice(*espeak, voice.name)) {
     diagnostics.Emit(DiagKind::SpeechVoiceUnknown, voice.name_range,
                      fmt::format("espeak-ng has no voice '{}'; voices are named by language, e.g. en-us, en-gb, fr, de",
                                  voice.name));
     return out;
   }
   const int wpm = std::clamp(voice.words_per_minute, kMinSpeechWpm, kMaxSpeechWpm);
-  espeak_SetParameter(espeakRATE, wpm, 0);
+  espeak->SetParameter(espeakRATE, wpm, 0);
 
   for (const SpeechToken& t : tokens)
     if (t.kind == SpeechToken::Kind::Word) out.words.push_back(TimedWord{t.text, 0, 0});
@@ -153,8 +213,8 @@ SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const S
     Collector collector;
     collector.sample_rate = rate;
     g_collector = &collector;
-    espeak_ERROR status = espeak_Synth(turn.text.c_str(), turn.text.size() + 1, 0, POS_CHARACTER, 0,
-                                       espeakCHARS_UTF8, nullptr, nullptr);
+    espeak_ERROR status = espeak->Synth(turn.text.c_str(), turn.text.size() + 1, 0, POS_CHARACTER, 0,
+                                        espeakCHARS_UTF8, nullptr, nullptr);
     g_collector = nullptr;
     if (status != EE_OK || collector.out_of_memory) {
       diagnostics.Emit(DiagKind::SpeechUnavailable, SourceRange{},

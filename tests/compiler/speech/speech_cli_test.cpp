@@ -169,6 +169,28 @@ TEST_F(SpeechCli, EspeakThatCannotStartFallsBackOnlyInAuto) {
   EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{"data"}));
 }
 
+TEST_F(SpeechCli, MissingEspeakLibraryFallsBackOnlyInAuto) {
+  // espeak-ng is opened on first use: a machine without it still compiles, by the text model.
+  std::string env = "MIEN_ESPEAK_LIBRARY=" + Quote((dir_ / "libespeak-ng-absent.so.1").string());
+  ASSERT_EQ(Mien(Compile((dir_ / "out.json").string()), env), 0) << err_;
+  EXPECT_NE(err_.find("warning: espeak-ng could not start: cannot load " + (dir_ / "libespeak-ng-absent.so.1").string() +
+                      " (install libespeak-ng1); the text model timed the words [W0406]"),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(Words(dir_ / "out.json")[0]["end"].get<double>(), 0.422222);
+  EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{"out.json"}));  // No WAV without speech.
+  fs::remove(dir_ / "out.json");
+  EXPECT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --speech espeak", env), 1);
+  EXPECT_NE(err_.find("error: espeak-ng could not start: cannot load "), std::string::npos) << err_;
+  EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{}));
+  // A library that is not espeak-ng: the first function it lacks is named.
+  env = "MIEN_ESPEAK_LIBRARY=libz.so.1";
+  EXPECT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --speech espeak", env), 1);
+  EXPECT_NE(err_.find("error: espeak-ng could not start: libz.so.1 has no function espeak_Initialize [E0405]"),
+            std::string::npos)
+      << err_;
+}
+
 TEST_F(SpeechCli, HeaderRateAndCommandLineRate) {
   std::ofstream(script_) << "@set speech.wpm 350\nThe quick brown fox jumps over the lazy dog.\n";
   ASSERT_EQ(Mien(Compile((dir_ / "fast.json").string())), 0) << err_;
