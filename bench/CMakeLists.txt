@@ -1,12 +1,14 @@
 # Benchmarks: one executable per file. Run them from a Release / MIEN_ARCH=native build.
-add_executable(runtime_bench runtime_bench.cpp)
-target_link_libraries(runtime_bench PRIVATE mien_runtime)
-target_compile_definitions(runtime_bench PRIVATE
+find_package(benchmark REQUIRED)
+
+# Fitting time per AU against scipy on the same points (fit_bench.cpp, runs scipy_fit.py).
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE mien_runtime benchmark::benchmark)
+target_compile_definitions(fit_bench PRIVATE
   MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}"
   MIEN_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Compiler benchmarks (compile_bench.cpp): end-to-end compile vs the bare ANTLR parse.
-find_package(benchmark REQUIRED)
 add_executable(compile_bench compile_bench.cpp)
 target_link_libraries(compile_bench PRIVATE mien_compiler benchmark::benchmark)
 target_compile_definitions(compile_bench PRIVATE MIEN_BENCH_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")

@@ -135,6 +135,21 @@ void Deform(benchmark::State& state, const Positions& vertices) {
   state.SetBytesProcessed(static_cast<int64_t>(bytes * double(state.iterations())));
 }
 
+// Form (1) evaluated afresh for every vertex and unit each frame, without the precomputed
+// fields: what the Deformer saves (compare its time per frame with BM_DeformIct's).
+void BM_DeformNaiveIct(benchmark::State& state) {
+  const Scene& scene = *g_scene;
+  Deformer deformer(scene.model, scene.ict);
+  std::vector<double> tau(deformer.units().size(), 0.5);
+  Positions out;
+  for (auto _ : state) {
+    DeformNaive(scene.model, scene.ict, deformer.units(), tau, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["products/s"] = benchmark::Counter(double(scene.ict.rows()) * double(tau.size()),
+                                                    benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_DeformIct(benchmark::State& state) { Deform(state, g_scene->ict); }
 void BM_DeformDense(benchmark::State& state) { Deform(state, g_scene->dense); }
 
@@ -143,6 +158,7 @@ void BM_DeformDense(benchmark::State& state) { Deform(state, g_scene->dense); }
 // Wall-clock rates throughout: memory bandwidth is a wall-clock quantity.
 BENCHMARK(BM_Copy)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BM_DeformIct)->Unit(benchmark::kMicrosecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BM_DeformNaiveIct)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BM_DeformDense)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""The paper's two-step fit with scipy's Nelder-Mead, for runtime_bench to compare against.
+"""The paper's two-step fit with scipy's Nelder-Mead, for fit_bench to compare against.
 
-Reads a JSON file written by runtime_bench: per problem the measured points, and the same start
+Reads a JSON file written by fit_bench: per problem the measured points, and the same start
 vectors and per-axis steps our C++ fit uses (so both start from the same simplex). Fits phi to
 the lengths (eq. 6), then Psi to the directions weighted by length (eq. 4), each by
 scipy.optimize.minimize(method='Nelder-Mead', adaptive=True), and prints one JSON line per
