@@ -1,3 +1,4 @@
+add_subdirectory(json)  # mien_json_sax, for the JSON readers here and in dictionary/
 add_subdirectory(diagnostics)
 add_subdirectory(timeline)
 add_subdirectory(timing)

@@ -7,12 +7,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compiler/json/sax_dom.h"
+
 namespace mien {
 namespace {
 
 using nlohmann::json;
 constexpr int kFormatVersion = 1;
-constexpr int kMaxDepth = 64;
+// Bounds the depth (copies and dumps of deep values recurse) as json::parse's callback did, and
+// refuses duplicate keys, which nlohmann would otherwise resolve silently in favour of the last one.
+constexpr JsonDomOptions kDictionaryJson{/*max_depth=*/64, /*containers_count_themselves=*/false,
+                                         /*refuse_duplicate_keys=*/true};
 constexpr size_t kMaxEntries = 100000;
 
 const char* LateralityName(Laterality l) { return l == Laterality::Left ? "L" : l == Laterality::Right ? "R" : "both"; }
@@ -72,95 +77,6 @@ std::vector<int> Ints(const json& object, const char* key, const std::string& pa
   return out;
 }
 
-// nlohmann's destructor first moves a container's children into a heap-allocated vector: out of
-// memory there, std::bad_alloc leaves a noexcept destructor and the program terminates. Emptying
-// the tree leaves first needs no allocation (the recursion is bounded by kMaxDepth).
-void Dismantle(json& value) noexcept {
-  if (value.is_array()) {
-    for (json& item : value) Dismantle(item);
-    value.get_ref<json::array_t&>().clear();
-  } else if (value.is_object()) {
-    for (auto& member : value.get_ref<json::object_t&>()) Dismantle(member.second);
-    value.get_ref<json::object_t&>().clear();
-  }
-}
-
-// Builds the document through nlohmann's SAX interface, bounding the depth (copies and dumps of
-// deep values recurse) and refusing duplicate keys, which nlohmann would otherwise resolve
-// silently in favour of the last one. json::parse with a callback does not do: it searches the
-// whole enclosing array each time an object ends (json_sax.hpp, end_object), quadratic in the
-// number of entries (100,000 entries took 3.7 s, over a minute under AddressSanitizer).
-class DomBuilder {
- public:
-  DomBuilder() = default;
-  DomBuilder(const DomBuilder&) = delete;
-  DomBuilder& operator=(const DomBuilder&) = delete;
-  ~DomBuilder() { Dismantle(root_); }
-
-  json& root() { return root_; }
-
-  bool null() { return Put(json(nullptr)); }
-  bool boolean(bool v) { return Put(json(v)); }
-  bool number_integer(json::number_integer_t v) { return Put(json(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return Put(json(v)); }
-  bool number_float(json::number_float_t v, const std::string&) { return Put(json(v)); }
-  bool string(std::string& v) { return Put(json(std::move(v))); }
-  bool binary(json::binary_t&) { return Put(json()); }  // Binary values exist only in CBOR and the like.
-  bool start_object(std::size_t) { return Open(json::value_t::object); }
-  bool start_array(std::size_t) { return Open(json::value_t::array); }
-  bool end_object() { return Close(); }
-  bool end_array() { return Close(); }
-  bool key(std::string& k) {
-    CheckDepth();
-    json::object_t& object = open_.back()->get_ref<json::object_t&>();
-    auto [it, inserted] = object.try_emplace(std::move(k));
-    if (!inserted) throw JsonError{fmt::format("duplicate key \"{}\"", it->first)};
-    member_ = &it->second;
-    return true;
-  }
-  template <class Exception>
-  bool parse_error(std::size_t, const std::string&, const Exception& e) {
-    throw e;  // As json::parse does: the caller reports its position.
-  }
-
- private:
-  // The callback parser's depth: the containers open around an event. 65 containers may be open
-  // (the document and 64 levels below it), the innermost empty.
-  void CheckDepth() const {
-    if (open_.size() > static_cast<size_t>(kMaxDepth)) throw JsonError{fmt::format("nesting deeper than {} levels", kMaxDepth)};
-  }
-  // Where the next value goes: the root, a new array element or the member after key().
-  json* Slot() {
-    if (open_.empty()) return &root_;
-    if (open_.back()->is_array()) {
-      json::array_t& items = open_.back()->get_ref<json::array_t&>();
-      items.emplace_back();
-      return &items.back();
-    }
-    return member_;
-  }
-  bool Put(json&& v) {
-    CheckDepth();
-    *Slot() = std::move(v);
-    return true;
-  }
-  bool Open(json::value_t type) {
-    CheckDepth();
-    json* slot = Slot();
-    *slot = json(type);
-    open_.push_back(slot);
-    return true;
-  }
-  bool Close() {
-    open_.pop_back();
-    return true;
-  }
-
-  json root_;
-  std::vector<json*> open_;  // The open containers, outermost first.
-  json* member_ = nullptr;
-};
-
 }  // namespace
 
 std::string ExportDictionaryJson(const Dictionary& dictionary) {
@@ -202,23 +118,24 @@ std::string ExportDictionaryJson(const Dictionary& dictionary) {
 bool ImportDictionaryJson(FileId file, Diagnostics& diagnostics, Dictionary& dictionary) {
   const std::string& text = diagnostics.sources().file(file).text();
   SourceRange start{file, 0, 0};
-  DomBuilder builder;
-  try {
-    json::sax_parse(text, &builder);
-  } catch (const json::parse_error& e) {
-    uint32_t at = static_cast<uint32_t>(std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size()));
-    std::string what = e.what();
-    if (size_t colon = what.find("syntax error"); colon != std::string::npos) what = what.substr(colon);
-    diagnostics.Emit(DiagKind::BadDictionaryJson, {file, at, at}, fmt::format("not valid JSON: {}", what));
-    return false;
-  } catch (const json::exception& e) {
-    diagnostics.Emit(DiagKind::BadDictionaryJson, start, fmt::format("not valid JSON: {}", e.what()));
-    return false;
-  } catch (const JsonError& e) {
-    diagnostics.Emit(DiagKind::BadDictionaryJson, start, e.message);
+  JsonDom dom;
+  JsonDomError dom_error;
+  if (!ParseJsonDom(text, kDictionaryJson, dom.root(), dom_error)) {
+    using Kind = JsonDomError::Kind;
+    if (dom_error.kind == Kind::Syntax) {
+      const size_t byte = dom_error.byte;
+      uint32_t at = static_cast<uint32_t>(std::min<size_t>(byte > 0 ? byte - 1 : 0, text.size()));
+      std::string what = dom_error.message;
+      if (size_t colon = what.find("syntax error"); colon != std::string::npos) what = what.substr(colon);
+      diagnostics.Emit(DiagKind::BadDictionaryJson, {file, at, at}, fmt::format("not valid JSON: {}", what));
+    } else if (dom_error.kind == Kind::Depth || dom_error.kind == Kind::DuplicateKey) {
+      diagnostics.Emit(DiagKind::BadDictionaryJson, start, dom_error.message);
+    } else {
+      diagnostics.Emit(DiagKind::BadDictionaryJson, start, fmt::format("not valid JSON: {}", dom_error.message));
+    }
     return false;
   }
-  const json& doc = builder.root();
+  const json& doc = dom.root();
   try {
     if (!doc.is_object()) throw JsonError{"the document must be a JSON object"};
     if (Str(doc, "format", "document", true) != "mien-dictionary")

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compiler/json/sax_dom.h"
+
 namespace mien {
 namespace {
 
@@ -67,90 +69,9 @@ bool ReadSide(Reader& reader, const json& object, Side& side, const std::string&
   return true;
 }
 
-// nlohmann's destructor first moves a container's children into a heap-allocated vector: out of
-// memory there, std::bad_alloc leaves a noexcept destructor and the program terminates. Emptying
-// the tree leaves first needs no allocation (the recursion is bounded by the depth limit).
-void Dismantle(json& value) noexcept {
-  if (value.is_array()) {
-    for (json& item : value) Dismantle(item);
-    value.get_ref<json::array_t&>().clear();
-  } else if (value.is_object()) {
-    for (auto& member : value.get_ref<json::object_t&>()) Dismantle(member.second);
-    value.get_ref<json::object_t&>().clear();
-  }
-}
-
-// Builds the document through nlohmann's SAX interface with the nesting bounded (a timeline is
-// at most 5 levels deep; deep input would only cost stack later). json::parse with a callback
-// would search the enclosing array each time an object ends: quadratic in the words, instances
-// and channels (json_sax.hpp, end_object).
-class DomBuilder {
- public:
-  static constexpr size_t kMaxDepth = 16;
-
-  DomBuilder() = default;
-  DomBuilder(const DomBuilder&) = delete;
-  DomBuilder& operator=(const DomBuilder&) = delete;
-  ~DomBuilder() { Dismantle(root_); }
-
-  json& root() { return root_; }
-
-  bool null() { return Put(json(nullptr)); }
-  bool boolean(bool v) { return Put(json(v)); }
-  bool number_integer(json::number_integer_t v) { return Put(json(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return Put(json(v)); }
-  bool number_float(json::number_float_t v, const std::string&) { return Put(json(v)); }
-  bool string(std::string& v) { return Put(json(std::move(v))); }
-  bool binary(json::binary_t&) { return Put(json()); }  // Binary values exist only in CBOR and the like.
-  bool start_object(std::size_t) { return Open(json::value_t::object); }
-  bool start_array(std::size_t) { return Open(json::value_t::array); }
-  bool end_object() { return Close(); }
-  bool end_array() { return Close(); }
-  bool key(std::string& k) {
-    CheckDepth();
-    member_ = &open_.back()->get_ref<json::object_t&>()[std::move(k)];  // The last duplicate wins.
-    return true;
-  }
-  template <class Exception>
-  bool parse_error(std::size_t, const std::string&, const Exception& e) {
-    throw e;  // As json::parse does.
-  }
-
- private:
-  // The depth json::parse's callback saw: the containers open around an event.
-  void CheckDepth() const {
-    if (open_.size() > kMaxDepth) throw std::out_of_range("nesting deeper than 16 levels");
-  }
-  json* Slot() {
-    if (open_.empty()) return &root_;
-    if (open_.back()->is_array()) {
-      json::array_t& items = open_.back()->get_ref<json::array_t&>();
-      items.emplace_back();
-      return &items.back();
-    }
-    return member_;
-  }
-  bool Put(json&& v) {
-    CheckDepth();
-    *Slot() = std::move(v);
-    return true;
-  }
-  bool Open(json::value_t type) {
-    CheckDepth();
-    json* slot = Slot();
-    *slot = json(type);
-    open_.push_back(slot);
-    return true;
-  }
-  bool Close() {
-    open_.pop_back();
-    return true;
-  }
-
-  json root_;
-  std::vector<json*> open_;  // The open containers, outermost first.
-  json* member_ = nullptr;
-};
+// A timeline is at most 5 levels deep; deeper input would only cost stack later. The depth is the
+// one json::parse's callback saw, which this reader used to bound it with.
+constexpr JsonDomOptions kTimelineJson{/*max_depth=*/16};
 
 // Writes JSON text straight into a string, in the layout of nlohmann's dump(1): the output is
 // byte-identical to the DOM-based writer it replaces, so timelines on disk and golden files do not
@@ -388,17 +309,14 @@ std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
 }
 
 bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& error) {
-  DomBuilder builder;
-  try {
-    json::sax_parse(text, &builder);
-  } catch (const json::exception& e) {
-    error = fmt::format("not valid JSON: {}", e.what());
-    return false;
-  } catch (const std::out_of_range& e) {
-    error = fmt::format("not a timeline: {}", e.what());
+  JsonDom dom;
+  JsonDomError dom_error;
+  if (!ParseJsonDom(text, kTimelineJson, dom.root(), dom_error)) {
+    bool depth = dom_error.kind == JsonDomError::Kind::Depth;
+    error = (depth ? "not a timeline: " : "not valid JSON: ") + dom_error.message;
     return false;
   }
-  const json& doc = builder.root();
+  const json& doc = dom.root();
   Reader reader(error);
   if (!doc.is_object()) return reader.Fail("the document must be a JSON object");
   std::string format;

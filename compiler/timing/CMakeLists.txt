@@ -10,5 +10,5 @@ add_library(mien_timing STATIC
 target_include_directories(mien_timing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien_timing
   PUBLIC mien_diagnostics mien_timeline fmt::fmt
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE mien_json_sax nlohmann_json::nlohmann_json)
 target_compile_options(mien_timing PRIVATE ${MIEN_WARNINGS})

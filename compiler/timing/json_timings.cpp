@@ -1,7 +1,7 @@
 // JSON word lists: plain lists, Gentle, WhisperX and Montreal Forced Aligner JSON.
 //
 // nlohmann::json reports syntax errors with a byte position but knows no positions after parsing.
-// A SAX builder (DomBuilder) makes the tree, refusing deep nesting and duplicate keys (which the
+// A SAX builder (ParseJsonDom) makes the tree, refusing deep nesting and duplicate keys (which the
 // parser would silently merge); a small scanner walks the raw text to find where such a problem,
 // or the value a semantic error is about, is.
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <string>
 #include <unordered_set>
 
+#include "compiler/json/sax_dom.h"
 #include "compiler/timing/timing_internal.h"
 
 namespace mien::timing {
@@ -162,120 +163,10 @@ bool IsUsedKey(const std::string& key) {
   return ends("words") || ends("word");  // MFA speaker tiers "ann - words"
 }
 
-// nlohmann's destructor first moves a container's children into a heap-allocated vector: out of
-// memory there, std::bad_alloc leaves a noexcept destructor and the program terminates. Emptying
-// the tree leaves first needs no allocation (the recursion is bounded by kMaxDepth).
-void Dismantle(json& value) noexcept {
-  if (value.is_array()) {
-    for (json& item : value) Dismantle(item);
-    value.get_ref<json::array_t&>().clear();
-  } else if (value.is_object()) {
-    for (auto& member : value.get_ref<json::object_t&>()) Dismantle(member.second);
-    value.get_ref<json::object_t&>().clear();
-  }
-}
-
-// Builds the document through nlohmann's SAX interface. json::parse with a callback searches the
-// whole enclosing container for discarded values each time an object ends (json_sax.hpp,
-// end_object), quadratic in the length of a word list: a million words took over ten minutes.
-// This builder is linear. It stops at what Scanner::Check reports (nesting deeper than kMaxDepth,
-// a duplicate key) and leaves out the members no reader uses.
-class DomBuilder {
- public:
-  DomBuilder() = default;
-  DomBuilder(const DomBuilder&) = delete;
-  DomBuilder& operator=(const DomBuilder&) = delete;
-  ~DomBuilder() { Dismantle(root_); }
-
-  json& root() { return root_; }
-  // Why the parse stopped early: "" if it did not.
-  const std::string& refusal() const { return refusal_; }
-
-  bool null() { return Put(json(nullptr)); }
-  bool boolean(bool v) { return Put(json(v)); }
-  bool number_integer(json::number_integer_t v) { return Put(json(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return Put(json(v)); }
-  bool number_float(json::number_float_t v, const std::string&) { return Put(json(v)); }
-  bool string(std::string& v) { return Put(json(std::move(v))); }
-  bool binary(json::binary_t&) { return Put(json()); }  // Binary values exist only in CBOR and the like.
-  bool start_object(std::size_t) { return Open(json::value_t::object); }
-  bool start_array(std::size_t) { return Open(json::value_t::array); }
-  bool end_object() { return Close(); }
-  bool end_array() { return Close(); }
-  bool key(std::string& k) {
-    Frame& f = frames_[depth_ - 1];
-    if (!f.Insert(k)) {
-      refusal_ = "duplicate key \"" + k + "\" in a JSON object";
-      return false;
-    }
-    member_ = f.value && IsUsedKey(k) ? &f.value->get_ref<json::object_t&>()[k] : nullptr;
-    return true;
-  }
-  template <class Exception>
-  bool parse_error(std::size_t, const std::string&, const Exception& e) {
-    throw e;  // As json::parse does: the caller reports its position.
-  }
-
- private:
-  // An open container; `value` is null inside a left-out member.
-  struct Frame {
-    json* value = nullptr;
-    std::vector<std::string> keys;        // Keys of an object, while few.
-    std::unordered_set<std::string> many;  // All keys, once there are more.
-    bool Insert(const std::string& k) {
-      if (!many.empty()) return many.insert(k).second;
-      if (std::find(keys.begin(), keys.end(), k) != keys.end()) return false;
-      keys.push_back(k);
-      if (keys.size() > 16) many.insert(keys.begin(), keys.end());
-      return true;
-    }
-  };
-
-  // Where the next value goes: the root, a new array element, the member after key(), or
-  // nowhere (nullptr) inside a left-out member.
-  json* Slot() {
-    if (depth_ == 0) return &root_;
-    json* container = frames_[depth_ - 1].value;
-    if (!container) return nullptr;
-    if (container->is_array()) {
-      json::array_t& items = container->get_ref<json::array_t&>();
-      items.emplace_back();
-      return &items.back();
-    }
-    json* slot = member_;
-    member_ = nullptr;
-    return slot;
-  }
-  bool Put(json&& v) {
-    if (json* slot = Slot()) *slot = std::move(v);
-    return true;
-  }
-  bool Open(json::value_t type) {
-    if (depth_ >= static_cast<size_t>(kMaxDepth)) {
-      refusal_ = "JSON nesting deeper than " + std::to_string(kMaxDepth) + " levels";
-      return false;
-    }
-    json* slot = Slot();
-    if (slot) *slot = json(type);
-    // Frames are reused, so a document of small objects allocates no key lists after the first.
-    if (frames_.size() == depth_) frames_.emplace_back();
-    Frame& f = frames_[depth_++];
-    f.value = slot;
-    f.keys.clear();
-    f.many.clear();
-    return true;
-  }
-  bool Close() {
-    --depth_;
-    return true;
-  }
-
-  json root_;
-  std::vector<Frame> frames_;
-  size_t depth_ = 0;
-  json* member_ = nullptr;
-  std::string refusal_;
-};
+// The builder stops at what Scanner::Check reports (nesting deeper than kMaxDepth containers, a
+// duplicate key) and leaves out the members no reader uses.
+constexpr JsonDomOptions kWordListJson{kMaxDepth, /*containers_count_themselves=*/true,
+                                       /*refuse_duplicate_keys=*/true, IsUsedKey};
 
 class JsonReader {
  public:
@@ -290,29 +181,29 @@ class JsonReader {
       ctx_.Fail(problem.offset, problem.length, problem.message);
       return true;
     };
-    DomBuilder builder;
-    try {
-      if (!json::sax_parse(ctx_.text.begin(), ctx_.text.end(), &builder)) {
-        // Only a key the scanner reads differently ("a" and "\u0061") gets here.
-        return scanned() ? false : ctx_.Fail(0, 0, builder.refusal());
+    JsonDom dom;
+    JsonDomError error;
+    if (!ParseJsonDom(ctx_.text, kWordListJson, dom.root(), error)) {
+      if (scanned()) return false;
+      switch (error.kind) {
+        case JsonDomError::Kind::Syntax:
+          return ctx_.Fail(error.byte > 0 ? error.byte - 1 : 0, 1, "JSON " + StripPrefix(error.message));
+        case JsonDomError::Kind::NumberRange: {
+          // "number overflow parsing '1e999'": no position is given, so find the literal.
+          const std::string& what = error.message;
+          size_t q = what.find('\'');
+          std::string literal = q == std::string::npos ? "" : what.substr(q + 1, what.rfind('\'') - q - 1);
+          size_t at = literal.empty() ? 0 : ctx_.text.find(literal);
+          if (at == std::string_view::npos) at = 0;
+          return ctx_.Fail(at, literal.size(), "JSON number '" + literal + "' is out of range (not a finite double)");
+        }
+        // Only a key the scanner reads differently ("a" and "\u0061") gets to these two.
+        case JsonDomError::Kind::Depth: return ctx_.Fail(0, 0, "JSON " + error.message);
+        case JsonDomError::Kind::DuplicateKey: return ctx_.Fail(0, 0, error.message + " in a JSON object");
+        default: return ctx_.Fail(0, 0, "JSON error: " + error.message);
       }
-    } catch (const json::parse_error& e) {
-      if (scanned()) return false;
-      return ctx_.Fail(e.byte > 0 ? e.byte - 1 : 0, 1, "JSON " + StripPrefix(e.what()));
-    } catch (const json::out_of_range& e) {
-      if (scanned()) return false;
-      // "number overflow parsing '1e999'": no position is given, so find the literal.
-      std::string what = e.what();
-      size_t q = what.find('\'');
-      std::string literal = q == std::string::npos ? "" : what.substr(q + 1, what.rfind('\'') - q - 1);
-      size_t at = literal.empty() ? 0 : ctx_.text.find(literal);
-      if (at == std::string_view::npos) at = 0;
-      return ctx_.Fail(at, literal.size(), "JSON number '" + literal + "' is out of range (not a finite double)");
-    } catch (const json::exception& e) {
-      if (scanned()) return false;
-      return ctx_.Fail(0, 0, std::string("JSON error: ") + e.what());
     }
-    const json& doc = builder.root();
+    const json& doc = dom.root();
     if (doc.is_array()) {
       out_.format = "json-words";
       return Words(doc, {}, "", Flavour::Plain);
