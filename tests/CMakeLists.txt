@@ -10,6 +10,7 @@ target_compile_definitions(mien_test_support PUBLIC
 
 add_executable(compiler_tests
   compiler/diagnostics/render_test.cpp
+  compiler/diagnostics/sarif_test.cpp
   compiler/json/sax_dom_test.cpp
   compiler/syntax/parse_test.cpp
   compiler/timeline/timeline_test.cpp

@@ -3,6 +3,7 @@ add_executable(mien main.cpp cli_common.cpp compile_command.cpp lint_command.cpp
 target_include_directories(mien PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien PRIVATE mien_compiler mien_dictionary CLI11::CLI11 fmt::fmt)
 target_compile_options(mien PRIVATE ${MIEN_WARNINGS})
+target_compile_definitions(mien PRIVATE MIEN_VERSION="${PROJECT_VERSION}")  # --version, SARIF's tool version
 if(MIEN_BUILD_RUNTIME)
   target_sources(mien PRIVATE fit_command.cpp validate_command.cpp render_command.cpp)
   target_link_libraries(mien PRIVATE mien_runtime)

@@ -12,12 +12,13 @@
 #include <iostream>
 
 #include "compiler/diagnostics/render.h"
+#include "compiler/diagnostics/sarif.h"
 
 namespace mien::cli {
 
 void CommonOptions::Register(CLI::App& app, bool with_search) {
   app.add_option("--diagnostics-format", diagnostics_format, "How diagnostics are printed")
-      ->check(CLI::IsMember({"text", "json"}))
+      ->check(CLI::IsMember({"text", "json", "sarif"}))
       ->capture_default_str();
   app.add_option("--color", color, "Colour diagnostics")->check(CLI::IsMember({"auto", "always", "never"}))->capture_default_str();
   if (with_search) {
@@ -51,6 +52,10 @@ std::string ResolveStdlibDir(const std::string& option) {
 void PrintDiagnostics(const Diagnostics& diagnostics, const CommonOptions& options) {
   if (options.diagnostics_format == "json") {
     std::cerr << RenderJson(diagnostics);
+    return;
+  }
+  if (options.diagnostics_format == "sarif") {
+    std::cerr << RenderSarif(diagnostics, kMienVersion);
     return;
   }
   RenderOptions render;

@@ -11,6 +11,9 @@
 
 namespace mien::cli {
 
+// The project's version (CMake's PROJECT_VERSION), as --version and SARIF logs give it.
+inline constexpr const char* kMienVersion = MIEN_VERSION;
+
 // --diagnostics-format, --color, --stdlib and -I, registered on a subcommand.
 struct CommonOptions {
   std::string diagnostics_format = "text";

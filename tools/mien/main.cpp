@@ -4,6 +4,7 @@
 #include <new>
 
 #include "compiler/driver/compile.h"
+#include "tools/mien/cli_common.h"
 #include "tools/mien/command.h"
 
 int main(int argc, char** argv) {
@@ -11,7 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Mien: scripted facial animation. Compile emblem scripts to AU timelines, lint them, "
                "fit and render the parametric face model."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "mien 0.1.0");
+  app.set_version_flag("--version", std::string("mien ") + mien::cli::kMienVersion);
 
   struct Entry {
     const char* name;
