@@ -1,4 +1,5 @@
 add_subdirectory(json)  # mien_json_sax, for the JSON readers here and in dictionary/
+add_subdirectory(io)  # mien_io, atomic file writes for speech/ and tools/mien
 add_subdirectory(diagnostics)
 add_subdirectory(timeline)
 add_subdirectory(timing)

@@ -11,13 +11,14 @@ target_compile_definitions(mien_test_support PUBLIC
 add_executable(compiler_tests
   compiler/diagnostics/render_test.cpp
   compiler/diagnostics/sarif_test.cpp
+  compiler/io/atomic_write_test.cpp
   compiler/json/sax_dom_test.cpp
   compiler/syntax/parse_test.cpp
   compiler/timeline/timeline_test.cpp
   compiler/sema/instances_test.cpp
   compiler/rules/rules_test.cpp
   dictionary/dictionary_test.cpp)
-target_link_libraries(compiler_tests PRIVATE mien_test_support mien_json_sax GTest::gtest_main)
+target_link_libraries(compiler_tests PRIVATE mien_test_support mien_io mien_json_sax GTest::gtest_main)
 gtest_discover_tests(compiler_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(golden_tests golden/golden_test.cpp)

@@ -42,7 +42,7 @@ set(MIEN_ESPEAK_SONAME "libespeak-ng.so.1" CACHE STRING "The espeak-ng library m
 add_library(mien_speech STATIC speech_text.cpp espeak_speech.cpp wav.cpp)
 target_include_directories(mien_speech PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(mien_speech PRIVATE $<TARGET_PROPERTY:${MIEN_ESPEAK_TARGET},INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(mien_speech PUBLIC mien_timing mien_diagnostics mien_timeline PRIVATE ${CMAKE_DL_LIBS} fmt::fmt)
+target_link_libraries(mien_speech PUBLIC mien_timing mien_diagnostics mien_timeline PRIVATE mien_io ${CMAKE_DL_LIBS} fmt::fmt)
 target_compile_definitions(mien_speech PUBLIC MIEN_HAVE_ESPEAK=1 PRIVATE MIEN_ESPEAK_SONAME="${MIEN_ESPEAK_SONAME}")
 target_compile_options(mien_speech PRIVATE ${MIEN_WARNINGS})
 

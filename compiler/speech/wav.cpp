@@ -1,13 +1,12 @@
 // RIFF/WAVE PCM encoding and atomic WAV files.
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 
+#include "compiler/io/atomic_write.h"
 #include "compiler/speech/speech.h"
 
 namespace mien {
@@ -22,50 +21,11 @@ void Put32(std::string& out, uint32_t v) {
   Put16(out, v >> 16);
 }
 
-// Writes `contents` to a new temporary file beside `path`; its name in `temp`.
-bool WriteTemp(const std::string& path, const std::string& contents, std::string& temp, std::string& error) {
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) {
-    error = "cannot write " + path + ": it is a directory";
-    return false;
-  }
-  fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  std::vector<char> name(tmpl.begin(), tmpl.end());
-  name.push_back('\0');
-  int fd = mkstemp(name.data());
-  if (fd < 0) {
-    error = std::string("cannot create a file in ") + dir.string() + ": " + std::strerror(errno);
-    return false;
-  }
-  size_t written = 0;
-  bool ok = true;
-  while (written < contents.size()) {
-    ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ok = false;
-      break;
-    }
-    written += static_cast<size_t>(n);
-  }
-  // mkstemp makes the file 0600; an output file gets the usual 0666 less the umask.
+// An output file gets the usual 0666 less the umask.
+mode_t OutputFileMode() {
   mode_t mask = ::umask(0);
   ::umask(mask);
-  if (ok && (::fchmod(fd, 0666 & ~mask) != 0 || ::fsync(fd) != 0)) ok = false;
-  if (!ok) error = std::string("cannot write ") + path + ": " + std::strerror(errno);
-  if (::close(fd) != 0 && ok) {
-    ok = false;
-    error = std::string("cannot write ") + path + ": " + std::strerror(errno);
-  }
-  if (!ok) {
-    ::unlink(name.data());
-    return false;
-  }
-  temp = name.data();
-  return true;
+  return 0666 & ~mask;
 }
 
 }  // namespace
@@ -109,7 +69,7 @@ bool StagedWav::Stage(const std::string& path, const std::vector<int16_t>& sampl
     return false;
   }
   path_ = path;
-  return WriteTemp(path, EncodeWav(samples, sample_rate), temp_, error);
+  return WriteTempBeside(path, EncodeWav(samples, sample_rate), OutputFileMode(), temp_, error);
 }
 
 bool StagedWav::Commit(std::string& error) {

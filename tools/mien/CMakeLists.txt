@@ -1,7 +1,7 @@
 # The `mien` command: one small class per subcommand, all over the shared libraries.
 add_executable(mien main.cpp cli_common.cpp compile_command.cpp lint_command.cpp dict_command.cpp explain_command.cpp)
 target_include_directories(mien PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(mien PRIVATE mien_compiler mien_dictionary CLI11::CLI11 fmt::fmt)
+target_link_libraries(mien PRIVATE mien_compiler mien_dictionary mien_io CLI11::CLI11 fmt::fmt)
 target_compile_options(mien PRIVATE ${MIEN_WARNINGS})
 target_compile_definitions(mien PRIVATE MIEN_VERSION="${PROJECT_VERSION}")  # --version, SARIF's tool version
 if(MIEN_BUILD_RUNTIME)

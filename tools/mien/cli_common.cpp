@@ -13,6 +13,7 @@
 
 #include "compiler/diagnostics/render.h"
 #include "compiler/diagnostics/sarif.h"
+#include "compiler/io/atomic_write.h"
 
 namespace mien::cli {
 
@@ -83,11 +84,7 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents, s
   fs::path target(path);
   std::error_code ec;
   fs::file_status status = fs::status(target, ec);
-  if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
-    if (fs::is_directory(status)) {
-      error = "cannot write " + path + ": it is a directory";
-      return false;
-    }
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) {
     // A device or pipe (/dev/stdout, a FIFO): write straight to it; renaming over it would
     // replace the device node with a regular file.
     FILE* out = std::fopen(path.c_str(), "wb");
@@ -96,39 +93,7 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents, s
     if (!ok) error = std::string("cannot write ") + path + ": " + std::strerror(errno);
     return ok;
   }
-  fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  std::vector<char> name(tmpl.begin(), tmpl.end());
-  name.push_back('\0');
-  int fd = mkstemp(name.data());
-  if (fd < 0) {
-    error = std::string("cannot create a file in ") + dir.string() + ": " + std::strerror(errno);
-    return false;
-  }
-  size_t written = 0;
-  while (written < contents.size()) {
-    ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      error = std::string("cannot write ") + path + ": " + std::strerror(errno);
-      ::close(fd);
-      ::unlink(name.data());
-      return false;
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    error = std::string("cannot write ") + path + ": " + std::strerror(errno);
-    ::unlink(name.data());
-    return false;
-  }
-  ::chmod(name.data(), 0644);
-  if (std::rename(name.data(), path.c_str()) != 0) {
-    error = std::string("cannot write ") + path + ": " + std::strerror(errno);
-    ::unlink(name.data());
-    return false;
-  }
-  return true;
+  return ReplaceAtomically(path, contents, 0644, error);  // Refuses a directory.
 }
 
 }  // namespace mien::cli
