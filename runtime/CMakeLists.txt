@@ -25,7 +25,7 @@ target_include_directories(mien_runtime PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien_runtime PUBLIC
-  Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json mien_timeline mien_diagnostics)
+  Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json mien_timeline mien_diagnostics PRIVATE mien_json_sax)
 target_compile_options(mien_runtime PRIVATE ${MIEN_WARNINGS})
 if(ZLIB_FOUND)
   # .obj.gz targets (the ICT shapes) are read directly when zlib is there.

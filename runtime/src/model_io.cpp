@@ -1,13 +1,14 @@
 #include "mien/runtime/model_io.h"
 
+#include <algorithm>
 #include <cmath>
-#include <set>
 
 #include <Eigen/Cholesky>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
+#include "compiler/json/sax_dom.h"
 #include "mien/runtime/mesh_io.h"
 
 namespace mien::runtime {
@@ -15,8 +16,10 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kMaxJsonDepth = 64;
 constexpr size_t kMaxUnits = 10000;
+// Values inside at most 64 containers; duplicate keys refused.
+constexpr JsonDomOptions kModelJson{/*max_depth=*/64, /*containers_count_themselves=*/false,
+                                    /*refuse_duplicate_keys=*/true};
 
 const char* FormName(AuForm form) { return form == AuForm::Rotation ? "rotation" : "linear"; }
 
@@ -157,10 +160,6 @@ bool ReadUnit(Reader& rd, const json& u, const std::string& where, AuUnit& unit)
   return true;
 }
 
-struct JsonLimit {
-  std::string message;
-};
-
 }  // namespace
 
 std::string ModelToJson(const AuModel& model) {
@@ -208,31 +207,22 @@ std::string ModelToJson(const AuModel& model) {
 
 std::optional<AuModel> ParseModel(const std::string& path, const std::string& text, SourceManager& sources,
                                   Diagnostics& diagnostics) {
-  json doc;
   // Depth limit and duplicate keys, which nlohmann would otherwise accept (last one wins).
-  std::vector<std::set<std::string>> keys;
-  auto callback = [&keys](int depth, json::parse_event_t event, json& parsed) {
-    if (depth > kMaxJsonDepth) throw JsonLimit{fmt::format("nesting deeper than {} levels", kMaxJsonDepth)};
-    if (event == json::parse_event_t::object_start) keys.emplace_back();
-    else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
-    else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
-      throw JsonLimit{fmt::format("duplicate key \"{}\"", parsed.get<std::string>())};
-    return true;
-  };
-  try {
-    doc = json::parse(text, callback);
-  } catch (const JsonLimit& limit) {
-    diagnostics.EmitForPath(DiagKind::ModelMalformed, path, limit.message);
-    return std::nullopt;
-  } catch (const json::parse_error& e) {
-    FileId id = sources.Add(path, text);
-    uint32_t at = static_cast<uint32_t>(std::min<size_t>(e.byte ? e.byte - 1 : 0, text.size()));
-    diagnostics.Emit(DiagKind::ModelMalformed, SourceRange{id, at, at}, fmt::format("invalid JSON: {}", e.what()));
-    return std::nullopt;
-  } catch (const json::exception& e) {
-    diagnostics.EmitForPath(DiagKind::ModelMalformed, path, fmt::format("invalid JSON: {}", e.what()));
+  JsonDom dom;
+  JsonDomError dom_error;
+  if (!ParseJsonDom(text, kModelJson, dom.root(), dom_error)) {
+    if (dom_error.kind == JsonDomError::Kind::Syntax) {
+      FileId id = sources.Add(path, text);
+      uint32_t at = static_cast<uint32_t>(std::min<size_t>(dom_error.byte ? dom_error.byte - 1 : 0, text.size()));
+      diagnostics.Emit(DiagKind::ModelMalformed, SourceRange{id, at, at}, fmt::format("invalid JSON: {}", dom_error.message));
+    } else if (dom_error.kind == JsonDomError::Kind::Depth || dom_error.kind == JsonDomError::Kind::DuplicateKey) {
+      diagnostics.EmitForPath(DiagKind::ModelMalformed, path, dom_error.message);
+    } else {
+      diagnostics.EmitForPath(DiagKind::ModelMalformed, path, fmt::format("invalid JSON: {}", dom_error.message));
+    }
     return std::nullopt;
   }
+  json& doc = dom.root();
   Reader rd;
   AuModel model;
   if (!doc.is_object() || doc.value("format", std::string()) != "mien-au-model") {
