@@ -210,6 +210,7 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
   std::vector<WordPosition> positions = AnalyzeStructure(script);
   CheckGrammar(RuleInput{script, instances, words, positions, dictionary.dictionary, settings}, diagnostics);
   result.timeline = Codegen(script, instances, words, settings, &sources.file(file));
+  result.timeline.timing = result.timing_source;
   result.produced = true;
   return result;
 }

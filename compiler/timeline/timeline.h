@@ -85,6 +85,7 @@ struct Track {
 struct Timeline {
   static constexpr int kFormatVersion = 1;
   std::string source;       // Script path as given to the compiler.
+  std::string timing;       // What timed the words: "text", "espeak" or "file"; empty if not known.
   double fps = 30;
   double duration = 0;      // Seconds; the end of the last word or instance.
   Blend blend = Blend::Max;

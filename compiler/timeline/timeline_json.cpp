@@ -225,6 +225,7 @@ std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
   w.Member("fps", timeline.fps);
   w.Member("frames", timeline.frame_count());
   w.Member("source", timeline.source);
+  if (!timeline.timing.empty()) w.Member("timing", timeline.timing);
   w.Key("tracks");
   w.BeginArray();
   for (const Track& track : timeline.tracks) {
@@ -328,6 +329,7 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
     return reader.Fail(fmt::format("timeline: version {} is newer than this mien reads ({})", version, Timeline::kFormatVersion));
   timeline = Timeline{};
   if (!reader.String(doc, "source", timeline.source, "timeline", false)) return false;
+  if (!reader.String(doc, "timing", timeline.timing, "timeline", false)) return false;
   if (!reader.Number(doc, "fps", timeline.fps, "timeline")) return false;
   if (!(timeline.fps > 0 && timeline.fps <= 1000)) return reader.Fail("timeline: 'fps' must be in (0, 1000]");
   if (!reader.Number(doc, "duration", timeline.duration, "timeline")) return false;

@@ -25,6 +25,7 @@ std::string DomTimelineToJson(const Timeline& timeline, bool with_samples) {
   doc["format"] = "mien-timeline";
   doc["version"] = Timeline::kFormatVersion;
   doc["source"] = timeline.source;
+  if (!timeline.timing.empty()) doc["timing"] = timeline.timing;
   doc["fps"] = timeline.fps;
   doc["duration"] = Round6(timeline.duration);
   doc["frames"] = timeline.frame_count();

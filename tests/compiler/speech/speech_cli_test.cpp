@@ -81,6 +81,7 @@ class SpeechCli : public ::testing::Test {
 TEST_F(SpeechCli, CompileWritesTheSpeechBesideTheTimeline) {
   ASSERT_EQ(Mien(Compile((dir_ / "out.json").string())), 0) << err_;
   EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{"out.json", "out.wav"}));
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "out.json"))["timing"], "espeak");
   std::string wav = Slurp(dir_ / "out.wav");
   ASSERT_GT(wav.size(), 44u);
   EXPECT_EQ(wav.substr(0, 4), "RIFF");
@@ -178,6 +179,7 @@ TEST_F(SpeechCli, MissingEspeakLibraryFallsBackOnlyInAuto) {
             std::string::npos)
       << err_;
   EXPECT_EQ(Words(dir_ / "out.json")[0]["end"].get<double>(), 0.422222);
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "out.json"))["timing"], "text");
   EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{"out.json"}));  // No WAV without speech.
   fs::remove(dir_ / "out.json");
   EXPECT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --speech espeak", env), 1);

@@ -105,6 +105,24 @@ TEST(TimelineJson, SamplesAreRecomputedWhenAbsent) {
     EXPECT_NEAR(back.tracks[0].channels[0].samples[i], t.tracks[0].channels[0].samples[i], 1e-6);
 }
 
+TEST(TimelineJson, TimingSourceRoundTripsAndIsOptional) {
+  Timeline t = Sample();
+  t.timing = "espeak";
+  Timeline back;
+  std::string error;
+  ASSERT_TRUE(TimelineFromJson(TimelineToJson(t), back, error)) << error;
+  EXPECT_EQ(back.timing, "espeak");
+  // Files written before the member existed have none, and write none back.
+  t.timing.clear();
+  std::string json = TimelineToJson(t);
+  EXPECT_EQ(json.find("\"timing\""), std::string::npos);
+  ASSERT_TRUE(TimelineFromJson(json, back, error)) << error;
+  EXPECT_EQ(back.timing, "");
+  EXPECT_FALSE(TimelineFromJson(R"({"format":"mien-timeline","version":1,"timing":3,"fps":30,"duration":1,"tracks":[]})",
+                                back, error));
+  EXPECT_EQ(error, "timeline: 'timing' must be a string");
+}
+
 TEST(TimelineJson, MalformedDocumentsNameTheMember) {
   Timeline t;
   std::string error;

@@ -37,6 +37,8 @@ for f in scene.csv scene.openface.csv scene.0.bml scene.1.bml scene.arkit.csv sc
 done
 # The timeline JSON names its source; everything else in it is covered by scene.csv.
 grep -q '"format": *"mien-timeline"' out/scene.json || { echo "FAIL: out/scene.json is not a mien-timeline"; status=1; }
+# scene.mien's words come from its @timing file, and the timeline says so.
+grep -q '"timing": *"file"' out/scene.json || { echo "FAIL: out/scene.json does not name its timing source \"file\""; status=1; }
 
 [[ "$(head -c 4 out/scene.glb)" == glTF ]] || { echo "FAIL: out/scene.glb lacks the glTF magic"; status=1; }
 grep -q '"targetNames"' out/scene.gltf || { echo "FAIL: out/scene.gltf has no extras.targetNames"; status=1; }
