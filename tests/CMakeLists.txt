@@ -26,6 +26,8 @@ target_link_libraries(golden_tests PRIVATE mien_test_support GTest::gtest_main)
 gtest_discover_tests(golden_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(compiler/timing)
+# Speech: with espeak-ng the library and the WAV beside the timeline, without it the CLI's error.
+add_subdirectory(compiler/speech)
 if(MIEN_BUILD_RUNTIME)
   add_subdirectory(runtime)
 endif()

@@ -20,16 +20,6 @@ if(MIEN_WITH_ESPEAK)
   endif()
 endif()
 
-# The tests live in tests/compiler/speech. tests/CMakeLists.txt is not this folder's to edit, so
-# they are included at the end of the top-level directory, once enable_testing() has run and the
-# `mien` target exists (a deferred call may not add a subdirectory, hence include). They are
-# included without espeak-ng too: the command-line tests then check the error it gives.
-set(MIEN_SPEECH_TESTS ${PROJECT_SOURCE_DIR}/tests/compiler/speech/speech_tests.cmake)
-if(MIEN_BUILD_TESTS AND EXISTS ${MIEN_SPEECH_TESTS})
-  # EVAL: a deferred call's arguments are expanded when it runs, in the top-level scope.
-  cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY \"${PROJECT_SOURCE_DIR}\" CALL include \"${MIEN_SPEECH_TESTS}\")")
-endif()
-
 if(NOT MIEN_ESPEAK_TARGET)
   message(STATUS "espeak-ng not found or MIEN_WITH_ESPEAK=OFF: speech timing by the text model only (install libespeak-ng-dev)")
   return()
