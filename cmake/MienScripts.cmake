@@ -25,10 +25,13 @@
 
 include_guard(GLOBAL)
 
-# Paths in mien's depfiles are absolute, so the CMP0116 conversion has nothing to do; setting it
-# here (the function records policies when defined) silences the warning in older projects.
+# CMP0116 OLD: Ninja reads mien's depfiles as they are. Their prerequisites are absolute and
+# their target is the output as Ninja names it (relative to the build root, see below), so there
+# is nothing to convert; NEW would append `cmake -E cmake_transform_depfile` to every command, a
+# CMake process per script that doubled a cold lint of 1,000 scripts (docs/performance.md).
+# Set here because a function records the policies in effect where it is defined.
 if(POLICY CMP0116)
-  cmake_policy(SET CMP0116 NEW)
+  cmake_policy(SET CMP0116 OLD)
 endif()
 
 
@@ -142,35 +145,45 @@ function(mien_add_scripts target)
 
     # The build prints this line; it names the output, since one script may have several.
     file(RELATIVE_PATH out_shown "${CMAKE_BINARY_DIR}" "${out}")
+    # Ninja checks that a depfile names the edge's first output, which it spells relative to the
+    # build root: with Ninja, mien runs there and is given the output in that spelling.
+    set(out_arg "${out}")
+    set(workdir_args "")
+    if(use_depfile AND CMAKE_GENERATOR MATCHES "Ninja")
+      set(out_arg "${out_shown}")
+      set(workdir_args WORKING_DIRECTORY "${CMAKE_BINARY_DIR}")
+    endif()
     get_filename_component(out_dir "${out}" DIRECTORY)
     file(MAKE_DIRECTORY "${out_dir}")
     if(arg_LINT)
       # `mien lint --stamp` writes the stamp on a clean run, and its depfile lists the modules
       # and timing files read, so a lint reruns exactly when a compile of the script would.
       set(depfile_args "")
-      set(stamp_args --stamp "${out}")
+      set(stamp_args --stamp "${out_arg}")
       if(use_depfile)
         set(depfile_args DEPFILE "${out}.d")
-        list(APPEND stamp_args --depfile "${out}.d")
+        list(APPEND stamp_args --depfile "${out_arg}.d")
       endif()
       add_custom_command(
         OUTPUT "${out}"
         COMMAND Mien::mien lint "${script_abs}" ${args} ${arg_OPTIONS} ${stamp_args}
         DEPENDS ${deps}
         ${depfile_args}
+        ${workdir_args}
         COMMENT "Linting Mien script ${rel} (${out_shown})"
         VERBATIM)
     else()
       set(depfile_args "")
       if(use_depfile)
         set(depfile_args DEPFILE "${out}.d")
-        list(APPEND args --depfile "${out}.d")
+        list(APPEND args --depfile "${out_arg}.d")
       endif()
       add_custom_command(
         OUTPUT "${out}"
-        COMMAND Mien::mien compile "${script_abs}" -o "${out}" --format ${arg_FORMAT} ${args} ${arg_OPTIONS}
+        COMMAND Mien::mien compile "${script_abs}" -o "${out_arg}" --format ${arg_FORMAT} ${args} ${arg_OPTIONS}
         DEPENDS ${deps}
         ${depfile_args}
+        ${workdir_args}
         COMMENT "Compiling Mien script ${rel} to ${out_shown}"
         VERBATIM)
     endif()

@@ -20,7 +20,15 @@ add_custom_command(
 
 add_library(mien_grammar STATIC ${MIEN_GRAMMAR_SOURCES})
 target_include_directories(mien_grammar SYSTEM PUBLIC ${MIEN_GRAMMAR_OUT} ${ANTLR4_INCLUDE_DIR})
-target_link_libraries(mien_grammar PUBLIC antlr4_shared)
+# Static by default: a `mien` process then skips relocating the runtime's symbols at start (about
+# 3 ms of the 30 ms a one-script `mien lint` costs; docs/performance.md). The sanitizer build links
+# it shared, so LeakSanitizer can tell the runtime's own leak apart (tests/limits/antlr_oom.supp).
+option(MIEN_ANTLR_STATIC "Link the ANTLR4 C++ runtime statically" ON)
+if(MIEN_ANTLR_STATIC)
+  target_link_libraries(mien_grammar PUBLIC antlr4_static)
+else()
+  target_link_libraries(mien_grammar PUBLIC antlr4_shared)
+endif()
 # Generated code: silence its warnings; it must stay C++17 (C++20 breaks on its u8 literals).
 target_compile_options(mien_grammar PRIVATE -w)
 set_target_properties(mien_grammar PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)

@@ -44,6 +44,8 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR AND NOT PROJECT_NAME STREQUA
   add_link_options(-fsanitize=${MIEN_FUZZ_SANITIZERS})
   # clang 14 cannot compile Debian's antlr4-runtime.h (pitfalls.md): our copy comes first.
   include_directories(BEFORE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  # The shared ANTLR runtime: antlr_oom.supp suppresses its leak by library name.
+  set(MIEN_ANTLR_STATIC OFF CACHE BOOL "Link the ANTLR4 C++ runtime statically" FORCE)
   add_subdirectory("${MIEN_ROOT}" mien)
 
   foreach(target IN LISTS MIEN_FUZZ_TARGETS)
