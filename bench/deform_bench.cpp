@@ -22,8 +22,7 @@
 
 #include <fmt/format.h>
 
-#include "compiler/diagnostics/render.h"
-#include "mien/runtime/au_targets.h"
+#include "bench/ict_data.h"
 #include "mien/runtime/deform.h"
 #include "mien/runtime/fit.h"
 
@@ -58,22 +57,9 @@ double CopyBandwidth() {
 
 // Loads the ICT head and fits the first 20 linear AU shapes; false (with a message) without data.
 bool MakeScene(Scene& scene) {
-  const char* env = std::getenv("MIEN_SHARED_DATA");
-  std::string dir = std::string(env && *env ? env : MIEN_SHARED_DATA_DEFAULT) + "/ict-facekit";
-  SourceManager sources;
-  Diagnostics diagnostics(sources);
-  std::vector<TargetSpec> specs;
-  std::string error;
   AuInputs inputs;
-  if (!IctTargetSpecs(dir, "all", specs, error) ||
-      !LoadAuInputs(IctNeutralPath(dir), specs, sources, diagnostics, inputs)) {
-    fmt::print(stderr, "deform_bench: needs the ICT-FaceKit data in {} (set MIEN_SHARED_DATA)\n{}{}\n", dir, error,
-               RenderText(diagnostics));
-    return false;
-  }
-  PointSelection selection;
-  selection.begin = kIctFaceBegin;
-  selection.end = kIctFaceEnd;
+  if (!bench::LoadIctInputs("deform_bench", inputs)) return false;
+  const PointSelection selection = bench::IctFace();
   FitOptions fast;
   fast.refine = false;
   for (const AuTarget& t : inputs.targets) {

@@ -18,9 +18,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "compiler/diagnostics/render.h"
-#include "mien/runtime/au_targets.h"
-#include "mien/runtime/fit.h"
+#include "bench/ict_data.h"
 #include "mien/runtime/mesh_io.h"
 
 namespace {
@@ -46,22 +44,9 @@ std::vector<double> Vec(const Eigen::VectorXd& v) { return std::vector<double>(v
 
 // The ICT reference shapes' points, or an empty list (with the reason printed) without the data.
 std::vector<Problem> LoadProblems() {
-  const char* env = std::getenv("MIEN_SHARED_DATA");
-  std::string dir = std::string(env && *env ? env : MIEN_SHARED_DATA_DEFAULT) + "/ict-facekit";
-  SourceManager sources;
-  Diagnostics diagnostics(sources);
-  std::vector<TargetSpec> specs;
-  std::string error;
   AuInputs inputs;
-  if (!IctTargetSpecs(dir, "all", specs, error) ||
-      !LoadAuInputs(IctNeutralPath(dir), specs, sources, diagnostics, inputs)) {
-    fmt::print(stderr, "fit_bench: needs the ICT-FaceKit data in {} (set MIEN_SHARED_DATA)\n{}{}\n", dir, error,
-               RenderText(diagnostics));
-    return {};
-  }
-  PointSelection selection;
-  selection.begin = kIctFaceBegin;
-  selection.end = kIctFaceEnd;
+  if (!bench::LoadIctInputs("fit_bench", inputs)) return {};
+  const PointSelection selection = bench::IctFace();
   const std::vector<std::string>& reference = IctReferenceShapes();
   std::vector<Problem> problems;
   for (const AuTarget& t : inputs.targets) {

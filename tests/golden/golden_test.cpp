@@ -12,11 +12,14 @@
 #include "compiler/driver/compile.h"
 #include "compiler/timeline/timeline_json.h"
 #include "tests/support/compile_helpers.h"
+#include "tests/support/files.h"
 
 namespace fs = std::filesystem;
 
 namespace mien {
 namespace {
+
+using test::Slurp;
 
 struct GoldenCase {
   std::string script;    // Relative to the source root, as diagnostics print it.
@@ -50,13 +53,6 @@ std::vector<GoldenCase> Discover() {
   }
   std::sort(cases.begin(), cases.end(), [](const GoldenCase& a, const GoldenCase& b) { return a.script < b.script; });
   return cases;
-}
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 bool Updating() {

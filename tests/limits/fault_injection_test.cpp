@@ -12,31 +12,21 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "tests/support/files.h"
 
 namespace fs = std::filesystem;
 
 namespace mien::limits {
 namespace {
 
+using test::Slurp;
+using test::Spit;
+using test::ShellQuote;
+
 struct Outcome {
   int exit_code = -1;  // 128 + N when killed by signal N.
   std::string err;     // Standard error.
 };
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Spit(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 class FaultInjection : public ::testing::Test {
  protected:
@@ -58,16 +48,16 @@ class FaultInjection : public ::testing::Test {
   // Runs `mien ARGS` through /bin/sh with `prefix` before it (ulimits, setpriv ...).
   Outcome Mien(const std::string& args, const std::string& prefix = "") {
     fs::path err = dir_ / "stderr.txt";
-    std::string command = prefix + " " + Quote(MIEN_LIMITS_MIEN_BIN) + " " + args + " --color never 2>" +
-                          Quote(err.string()) + " >/dev/null";
-    int status = std::system(("/bin/sh -c " + Quote(command)).c_str());
+    std::string command = prefix + " " + ShellQuote(MIEN_LIMITS_MIEN_BIN) + " " + args + " --color never 2>" +
+                          ShellQuote(err.string()) + " >/dev/null";
+    int status = std::system(("/bin/sh -c " + ShellQuote(command)).c_str());
     Outcome o;
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     o.err = Slurp(err);
     fs::remove(err);
     return o;
   }
-  std::string Compile(const fs::path& out) { return "compile " + Quote(script_.string()) + " -o " + Quote(out.string()); }
+  std::string Compile(const fs::path& out) { return "compile " + ShellQuote(script_.string()) + " -o " + ShellQuote(out.string()); }
 
   // Files in `folder` whose names start with '.', left behind by an atomic write.
   static int Leftovers(const fs::path& folder) {
@@ -151,7 +141,7 @@ TEST_F(FaultInjection, ReadOnlyFolderKeepsThePreviousOutput) {
     std::string probe = prefix + " test -r " + std::string(MIEN_LIMITS_STDLIB_DIR) + "/facs.mien";
     if (std::system(probe.c_str()) != 0) GTEST_SKIP() << "the stdlib is not readable by nobody from this checkout";
   }
-  Outcome o = Mien(Compile(ro / "out.json") + " --stdlib " + Quote(MIEN_LIMITS_STDLIB_DIR), prefix);
+  Outcome o = Mien(Compile(ro / "out.json") + " --stdlib " + ShellQuote(MIEN_LIMITS_STDLIB_DIR), prefix);
   EXPECT_EQ(o.exit_code, 1) << o.err;
   EXPECT_NE(o.err.find("E0701"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("Permission denied"), std::string::npos) << o.err;
@@ -161,7 +151,7 @@ TEST_F(FaultInjection, ReadOnlyFolderKeepsThePreviousOutput) {
 
 TEST_F(FaultInjection, InputIsAFolder) {
   fs::create_directory(dir_ / "folder.mien");
-  Outcome o = Mien("compile " + Quote((dir_ / "folder.mien").string()) + " -o " + Quote((dir_ / "out.json").string()));
+  Outcome o = Mien("compile " + ShellQuote((dir_ / "folder.mien").string()) + " -o " + ShellQuote((dir_ / "out.json").string()));
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.err.find("E0001"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.json"));
@@ -171,15 +161,15 @@ TEST_F(FaultInjection, InputFromAFifo) {
   // A pipe is read to its end like a file (and `mien compile` must not stat its size first).
   fs::path fifo = dir_ / "pipe.mien";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
-  Outcome o = Mien("compile " + Quote(fifo.string()) + " -o " + Quote((dir_ / "out.json").string()),
-                   "(printf 'Hello [smile] you.\\n' > " + Quote(fifo.string()) + " &);");
+  Outcome o = Mien("compile " + ShellQuote(fifo.string()) + " -o " + ShellQuote((dir_ / "out.json").string()),
+                   "(printf 'Hello [smile] you.\\n' > " + ShellQuote(fifo.string()) + " &);");
   EXPECT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(Slurp(dir_ / "out.json").find("\"smile\""), std::string::npos);
 }
 
 TEST_F(FaultInjection, TimingFileIsAFolder) {
   fs::create_directory(dir_ / "words.TextGrid");
-  Outcome o = Mien(Compile(dir_ / "out.json") + " --timing " + Quote((dir_ / "words.TextGrid").string()));
+  Outcome o = Mien(Compile(dir_ / "out.json") + " --timing " + ShellQuote((dir_ / "words.TextGrid").string()));
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.err.find("E0001"), std::string::npos) << o.err;
 }
@@ -198,7 +188,7 @@ TEST_F(FaultInjection, ReadErrorAfterOpenIsReported) {
   // /proc/self/mem opens, then read() fails with EIO at offset 0. ReadFile once missed it
   // (`buffer << in.rdbuf()` puts the failure into the *buffer's* state), so the script compiled
   // as empty and a timeline was written.
-  Outcome o = Mien("compile /proc/self/mem -o " + Quote((dir_ / "out.json").string()));
+  Outcome o = Mien("compile /proc/self/mem -o " + ShellQuote((dir_ / "out.json").string()));
   EXPECT_EQ(o.exit_code, 1) << o.err;
   EXPECT_NE(o.err.find("E0001"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.json"));
@@ -218,7 +208,7 @@ TEST_F(FaultInjection, EndlessInputStopsAtTheSizeLimit) {
 #else
   // ReadFile reads at most limit + 1 bytes: /dev/zero (or a huge file) is refused, not read until
   // memory runs out. RLIMIT_AS keeps a regression from taking the machine.
-  Outcome o = Mien("compile /dev/zero -o " + Quote((dir_ / "out.json").string()), "ulimit -v 2000000; timeout 60");
+  Outcome o = Mien("compile /dev/zero -o " + ShellQuote((dir_ / "out.json").string()), "ulimit -v 2000000; timeout 60");
   EXPECT_EQ(o.exit_code, 1) << o.err;
   EXPECT_NE(o.err.find("E0004"), std::string::npos) << o.err;
 #endif

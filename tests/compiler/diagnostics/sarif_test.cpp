@@ -10,18 +10,14 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/compile_helpers.h"
+#include "tests/support/files.h"
 
 namespace mien {
 namespace {
 
-using nlohmann::json;
+using test::Slurp;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using nlohmann::json;
 
 // samples/rules/all_four.mien (an opposing pair, a misplaced question, an unknown emblem with a
 // fix, exclusive AUs) as `mien lint --speech text --diagnostics-format sarif` writes it.

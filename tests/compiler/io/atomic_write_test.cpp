@@ -13,34 +13,20 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "tests/support/files.h"
 
 namespace fs = std::filesystem;
 
 namespace mien {
 namespace {
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Spit(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+using test::Slurp;
+using test::Spit;
 
 // Tests run as root, which ignores permission bits: every failure here is one root cannot get
 // around (a missing folder, a file where a folder should be, a directory in the way, RLIMIT_FSIZE).
 class AtomicWrite : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/mien-atomic-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   // The names in `dir_`, sorted, one a line.
   std::string Listing() const {
     std::vector<std::string> names;
@@ -50,7 +36,8 @@ class AtomicWrite : public ::testing::Test {
     for (const std::string& n : names) out += n + "\n";
     return out;
   }
-  fs::path dir_;
+  test::ScratchDir scratch_{"mien-atomic"};
+  fs::path dir_ = scratch_.path();
 };
 
 TEST_F(AtomicWrite, ReplacesTheOldContents) {

@@ -11,51 +11,35 @@
 #include <nlohmann/json.hpp>
 
 #include "compiler/driver/compile.h"
+#include "tests/support/files.h"
 
 namespace mien {
 namespace {
 
+using test::Slurp;
+using test::ShellQuote;
+
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 class SpeechCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    char tmpl[] = "/tmp/mien-speech-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
     script_ = dir_ / "hello.mien";
     std::ofstream(script_) << "Nice [smile] to meet you.\n";
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
 
   // Runs `mien ARGS`; the exit code, stderr in `err_`.
   int Mien(const std::string& args, const std::string& env = "") {
     fs::path err = dir_ / "stderr.txt";
     // render has no --stdlib.
-    std::string stdlib = args.rfind("render", 0) == 0 ? "" : " --stdlib " + Quote(MIEN_SPEECH_STDLIB_DIR);
-    std::string command = env + " " + Quote(MIEN_SPEECH_MIEN_BIN) + " " + args + stdlib + " --color never 2>" + Quote(err.string()) + " >" + Quote((dir_ / "stdout.txt").string());
+    std::string stdlib = args.rfind("render", 0) == 0 ? "" : " --stdlib " + ShellQuote(MIEN_SPEECH_STDLIB_DIR);
+    std::string command = env + " " + ShellQuote(MIEN_SPEECH_MIEN_BIN) + " " + args + stdlib + " --color never 2>" + ShellQuote(err.string()) + " >" + ShellQuote((dir_ / "stdout.txt").string());
     int status = std::system(command.c_str());
     err_ = Slurp(err);
     fs::remove(err);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
-  std::string Compile(const std::string& out) { return "compile " + Quote(script_.string()) + " -o " + Quote(out); }
+  std::string Compile(const std::string& out) { return "compile " + ShellQuote(script_.string()) + " -o " + ShellQuote(out); }
 
   // Files in `folder` other than the script and stdout.txt, sorted.
   std::vector<std::string> Outputs(const fs::path& folder) const {
@@ -72,7 +56,9 @@ class SpeechCli : public ::testing::Test {
     return nlohmann::json::parse(Slurp(timeline))["tracks"][0]["words"];
   }
 
-  fs::path dir_, script_;
+  test::ScratchDir scratch_{"mien-speech"};
+  fs::path dir_ = scratch_.path();
+  fs::path script_;
   std::string err_;
 };
 
@@ -107,12 +93,12 @@ TEST_F(SpeechCli, NoWavAndTextModelWriteNoSpeech) {
 TEST_F(SpeechCli, WavOptionChoosesThePathAndStandardOutputWritesNone) {
   ASSERT_EQ(Mien(Compile("-") + " --format csv"), 0) << err_;
   EXPECT_TRUE(Outputs(dir_).empty());
-  ASSERT_EQ(Mien(Compile("-") + " --wav " + Quote((dir_ / "speech.wav").string())), 0) << err_;
+  ASSERT_EQ(Mien(Compile("-") + " --wav " + ShellQuote((dir_ / "speech.wav").string())), 0) << err_;
   EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{"speech.wav"}));
 }
 
 TEST_F(SpeechCli, UnwritableWavLeavesNoOutputs) {
-  EXPECT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --wav " + Quote((dir_ / "no" / "s.wav").string())), 1);
+  EXPECT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --wav " + ShellQuote((dir_ / "no" / "s.wav").string())), 1);
   EXPECT_NE(err_.find("error: cannot create a file in " + (dir_ / "no").string() + ": No such file or directory [E0701]"),
             std::string::npos)
       << err_;
@@ -154,7 +140,7 @@ TEST_F(SpeechCli, UnknownVoiceIsAnError) {
 TEST_F(SpeechCli, EspeakThatCannotStartFallsBackOnlyInAuto) {
   // An espeak-ng-data folder without data: espeak_Initialize fails.
   fs::create_directories(dir_ / "data" / "espeak-ng-data");
-  std::string env = "ESPEAK_DATA_PATH=" + Quote((dir_ / "data").string());
+  std::string env = "ESPEAK_DATA_PATH=" + ShellQuote((dir_ / "data").string());
   ASSERT_EQ(Mien(Compile((dir_ / "out.json").string()), env), 0) << err_;
   EXPECT_NE(err_.find("warning: espeak-ng could not start (is espeak-ng-data installed, or ESPEAK_DATA_PATH set?); "
                       "the text model timed the words [W0406]"),
@@ -172,7 +158,7 @@ TEST_F(SpeechCli, EspeakThatCannotStartFallsBackOnlyInAuto) {
 
 TEST_F(SpeechCli, MissingEspeakLibraryFallsBackOnlyInAuto) {
   // espeak-ng is opened on first use: a machine without it still compiles, by the text model.
-  std::string env = "MIEN_ESPEAK_LIBRARY=" + Quote((dir_ / "libespeak-ng-absent.so.1").string());
+  std::string env = "MIEN_ESPEAK_LIBRARY=" + ShellQuote((dir_ / "libespeak-ng-absent.so.1").string());
   ASSERT_EQ(Mien(Compile((dir_ / "out.json").string()), env), 0) << err_;
   EXPECT_NE(err_.find("warning: espeak-ng could not start: cannot load " + (dir_ / "libespeak-ng-absent.so.1").string() +
                       " (install libespeak-ng1); the text model timed the words [W0406]"),
@@ -208,7 +194,7 @@ TEST_F(SpeechCli, HeaderRateAndCommandLineRate) {
 
 TEST_F(SpeechCli, TimingFileWinsOverSpeech) {
   std::ofstream(dir_ / "t.srt") << "1\n00:00:01,000 --> 00:00:03,000\nNice to meet you.\n";
-  ASSERT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --timing " + Quote((dir_ / "t.srt").string())), 0) << err_;
+  ASSERT_EQ(Mien(Compile((dir_ / "out.json").string()) + " --timing " + ShellQuote((dir_ / "t.srt").string())), 0) << err_;
   EXPECT_EQ(Outputs(dir_), (std::vector<std::string>{"out.json", "t.srt"}));
   EXPECT_EQ(Words(dir_ / "out.json")[0]["start"].get<double>(), 1.0);
 }
@@ -216,23 +202,23 @@ TEST_F(SpeechCli, TimingFileWinsOverSpeech) {
 TEST_F(SpeechCli, LintUsesTheSameTiming) {
   // 'listening' then 'boredom' oppose; with espeak-ng and with the text model they are close.
   std::ofstream(script_) << "ANNA: I was [listening] all ears, [boredom] then bored.\n";
-  EXPECT_EQ(Mien("lint " + Quote(script_.string())), 0);
+  EXPECT_EQ(Mien("lint " + ShellQuote(script_.string())), 0);
   EXPECT_NE(err_.find("[W0502]"), std::string::npos) << err_;
-  EXPECT_EQ(Mien("lint " + Quote(script_.string()) + " --voice xx-nowhere"), 1);
+  EXPECT_EQ(Mien("lint " + ShellQuote(script_.string()) + " --voice xx-nowhere"), 1);
   EXPECT_NE(err_.find("[E0404]"), std::string::npos) << err_;
 }
 
 TEST_F(SpeechCli, RenderCopiesTheSpeechIntoItsOutput) {
   ASSERT_EQ(Mien(Compile((dir_ / "out.json").string())), 0) << err_;
-  int code = Mien("render " + Quote((dir_ / "out.json").string()) + " --obj-dir " + Quote((dir_ / "frames").string()));
+  int code = Mien("render " + ShellQuote((dir_ / "out.json").string()) + " --obj-dir " + ShellQuote((dir_ / "frames").string()));
   if (code == 2 && err_.find("A subcommand is required") != std::string::npos)
     GTEST_SKIP() << "this mien has no render command (MIEN_BUILD_RUNTIME=OFF)";
   ASSERT_EQ(code, 0) << err_;
   EXPECT_EQ(Slurp(dir_ / "frames" / "speech.wav"), Slurp(dir_ / "out.wav"));
-  ASSERT_EQ(Mien("render " + Quote((dir_ / "out.json").string()) + " --pc2 " + Quote((dir_ / "anim.pc2").string())), 0)
+  ASSERT_EQ(Mien("render " + ShellQuote((dir_ / "out.json").string()) + " --pc2 " + ShellQuote((dir_ / "anim.pc2").string())), 0)
       << err_;
   EXPECT_EQ(Slurp(dir_ / "anim.wav"), Slurp(dir_ / "out.wav"));
-  ASSERT_EQ(Mien("render " + Quote((dir_ / "out.json").string()) + " --pc2 " + Quote((dir_ / "b.pc2").string()) +
+  ASSERT_EQ(Mien("render " + ShellQuote((dir_ / "out.json").string()) + " --pc2 " + ShellQuote((dir_ / "b.pc2").string()) +
                  " --no-wav"),
             0)
       << err_;

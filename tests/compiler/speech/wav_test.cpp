@@ -7,9 +7,12 @@
 #include <sstream>
 
 #include "compiler/speech/speech.h"
+#include "tests/support/files.h"
 
 namespace mien {
 namespace {
+
+using test::Slurp;
 
 namespace fs = std::filesystem;
 
@@ -22,13 +25,6 @@ uint16_t U16(const std::string& b, size_t at) {
   return static_cast<uint16_t>(static_cast<unsigned char>(b[at]) | static_cast<unsigned char>(b[at + 1]) << 8);
 }
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 int Leftovers(const fs::path& folder) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(folder)) n += e.path().filename().string()[0] == '.';
@@ -37,16 +33,8 @@ int Leftovers(const fs::path& folder) {
 
 class TempDir : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/mien-wav-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
+  test::ScratchDir scratch_{"mien-wav"};
+  fs::path dir_ = scratch_.path();
 };
 
 TEST(EncodeWav, HeaderFieldsAreExact) {
