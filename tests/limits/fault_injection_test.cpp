@@ -3,6 +3,7 @@
 // failure here is one root cannot get around (a missing folder, /proc, a directory in the way,
 // RLIMIT_FSIZE, RLIMIT_AS), and the read-only folder case drops to `nobody` with setpriv.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -12,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
 #include "tests/support/files.h"
 
 namespace fs = std::filesystem;
@@ -100,6 +103,23 @@ TEST_F(FaultInjection, OutputIsAFolder) {
   EXPECT_NE(o.err.find("E0701"), std::string::npos) << o.err;
   EXPECT_TRUE(fs::is_directory(dir_ / "out.json"));
   EXPECT_EQ(Leftovers(dir_), 0) << "a temporary file was left behind";
+}
+
+TEST_F(FaultInjection, OutputToAFifoIsWrittenThroughNotReplaced) {
+  // A named pipe stands in for a device such as /dev/full or /dev/stdout: renaming a temp file
+  // over it would replace the node with a regular file (docs/robustness.md, finding 5).
+  const fs::path pipe = dir_ / "pipe";
+  ASSERT_EQ(mkfifo(pipe.c_str(), 0644), 0);
+  std::string received;
+  std::thread reader([&] { received = Slurp(pipe); });  // Its open returns once mien opens the pipe.
+  Outcome o = Mien(Compile(pipe) + " --speech text");
+  // Had mien never opened the pipe, the reader would still wait: open it once to release it.
+  if (int fd = ::open(pipe.c_str(), O_WRONLY | O_NONBLOCK); fd >= 0) ::close(fd);
+  reader.join();
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(fs::is_fifo(pipe));
+  EXPECT_NE(received.find("\"format\": \"mien-timeline\""), std::string::npos) << received.substr(0, 200);
+  EXPECT_EQ(Leftovers(dir_), 0);
 }
 
 TEST_F(FaultInjection, OutputInProc) {
