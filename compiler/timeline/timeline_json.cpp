@@ -216,14 +216,21 @@ class JsonWriter {
 std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
   std::string out;
   std::vector<double> scratch;  // One unsampled channel's values at a time.
+  // The document holds the duration to the microsecond, and a reader counts the frames from that:
+  // write as many samples as it will expect. Rounding can move a duration across a frame boundary
+  // (3.2999996 s at 30 fps: 99 frames in memory, 100 in the file), found by the compile fuzzer.
+  Timeline stored_shape;
+  stored_shape.fps = timeline.fps;
+  stored_shape.duration = Round6(timeline.duration);
+  const int frames = stored_shape.frame_count();
   JsonWriter w(out);
   w.BeginObject();
   w.Member("blend", BlendName(timeline.blend));
-  w.Member("duration", Round6(timeline.duration));
+  w.Member("duration", stored_shape.duration);
   w.Member("easing", "smoothstep");
   w.Member("format", "mien-timeline");
   w.Member("fps", timeline.fps);
-  w.Member("frames", timeline.frame_count());
+  w.Member("frames", frames);
   w.Member("source", timeline.source);
   if (!timeline.timing.empty()) w.Member("timing", timeline.timing);
   w.Key("tracks");
@@ -256,7 +263,11 @@ std::string TimelineToJson(const Timeline& timeline, bool with_samples) {
       if (with_samples) {
         w.Key("samples");
         w.BeginArray();
-        for (double v : SampledValues(timeline, c, scratch)) w.Value(Round6(v));
+        const std::vector<double>& values = SampledValues(timeline, c, scratch);
+        for (int i = 0; i < frames; ++i) {
+          const size_t k = static_cast<size_t>(i);
+          w.Value(Round6(k < values.size() ? values[k] : EvaluateChannel(c, i / timeline.fps, timeline.blend)));
+        }
         w.EndArray();
       }
       w.Member("side", SideJson(c.side));

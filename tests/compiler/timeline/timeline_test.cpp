@@ -105,6 +105,31 @@ TEST(TimelineJson, SamplesAreRecomputedWhenAbsent) {
     EXPECT_NEAR(back.tracks[0].channels[0].samples[i], t.tracks[0].channels[0].samples[i], 1e-6);
 }
 
+TEST(TimelineJson, DurationJustShortOfAFrameReadsBack) {
+  // 3.2999996 s at 30 fps is 99 samples in memory; the JSON stores 3.3 s, which a reader counts as
+  // 100. The writer must write what the reader counts (the compile fuzzer found them apart).
+  Timeline t = Sample();
+  t.fps = 30;
+  t.duration = 3.2999996;
+  ASSERT_EQ(t.frame_count(), 99);
+  SampleTimeline(t);
+  Timeline back;
+  std::string error;
+  ASSERT_TRUE(TimelineFromJson(TimelineToJson(t), back, error)) << error;
+  EXPECT_EQ(back.frame_count(), 100);
+  // The extra sample is the channel's value at that frame, as the reader would compute it.
+  const Channel& c = back.tracks[0].channels[0];
+  ASSERT_EQ(c.samples.size(), 100u);
+  EXPECT_NEAR(c.samples[99], EvaluateChannel(t.tracks[0].channels[0], 99 / 30.0, t.blend), 5e-7);
+  // And the other way: 2/60 s is 3 frames in memory, 0.033333 s (2 frames) in the file.
+  t.fps = 60;
+  t.duration = 2 / 60.0;
+  ASSERT_EQ(t.frame_count(), 3);
+  SampleTimeline(t);
+  ASSERT_TRUE(TimelineFromJson(TimelineToJson(t), back, error)) << error;
+  EXPECT_EQ(back.frame_count(), 2);
+}
+
 TEST(TimelineJson, TimingSourceRoundTripsAndIsOptional) {
   Timeline t = Sample();
   t.timing = "espeak";
