@@ -218,7 +218,7 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
 void KeepFreedMemoryForReuse() {
 #if defined(__GLIBC__)
   // By default glibc trims the heap's free top and moves its mmap threshold with each large free;
-  // after a big parse that returns the pages, and the next parse faults them in again (5,000
+  // after a big parse that returns the pages, and the next parse faults them in again (2,422
   // faults per 1 MB compile, as much CPU as the passes themselves on a VM). Fixed thresholds: the
   // top is trimmed only beyond 512 MiB, blocks from 32 MiB (glibc's maximum) are mmapped.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
