@@ -434,6 +434,25 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
         track.instances.push_back(std::move(rec));
       }
     }
+    // A curve's keys, expression or viseme: [time, value] pairs, value in [0, 1], times in order.
+    auto read_keys = [&](const json& owner, const std::string& owner_where, std::vector<Key>& into) {
+      auto keys = owner.find("keys");
+      if (keys == owner.end() || !keys->is_array()) return reader.Fail(owner_where + ": 'keys' must be an array");
+      double last_time = -INFINITY;
+      for (size_t ki = 0; ki < keys->size(); ++ki) {
+        const json& k = (*keys)[ki];
+        if (!k.is_array() || k.size() != 2 || !k[0].is_number() || !k[1].is_number())
+          return reader.Fail(fmt::format("{}.keys[{}] must be [time, value]", owner_where, ki));
+        Key key{k[0].get<double>(), k[1].get<double>()};
+        if (!std::isfinite(key.time) || !std::isfinite(key.value) || key.value < 0 || key.value > 1)
+          return reader.Fail(fmt::format("{}.keys[{}]: value must be finite and in [0, 1]", owner_where, ki));
+        if (key.time < last_time)
+          return reader.Fail(fmt::format("{}.keys[{}]: times must not decrease", owner_where, ki));
+        last_time = key.time;
+        into.push_back(key);
+      }
+      return true;
+    };
     // The expression channels, and (version 2) the speech channels, in one form.
     auto read_channels = [&](const char* key, std::vector<Channel>& into) {
       auto channels = t.find(key);
@@ -453,21 +472,7 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
           if (!cv.is_object()) return reader.Fail(vwhere + " must be an object");
           Curve curve;
           if (cv.contains("instance") && !reader.Int(cv, "instance", curve.instance, vwhere, -1, 1 << 30)) return false;
-          auto keys = cv.find("keys");
-          if (keys == cv.end() || !keys->is_array()) return reader.Fail(vwhere + ": 'keys' must be an array");
-          double last_time = -INFINITY;
-          for (size_t ki = 0; ki < keys->size(); ++ki) {
-            const json& k = (*keys)[ki];
-            if (!k.is_array() || k.size() != 2 || !k[0].is_number() || !k[1].is_number())
-              return reader.Fail(fmt::format("{}.keys[{}] must be [time, value]", vwhere, ki));
-            Key key{k[0].get<double>(), k[1].get<double>()};
-            if (!std::isfinite(key.time) || !std::isfinite(key.value) || key.value < 0 || key.value > 1)
-              return reader.Fail(fmt::format("{}.keys[{}]: value must be finite and in [0, 1]", vwhere, ki));
-            if (key.time < last_time)
-              return reader.Fail(fmt::format("{}.keys[{}]: times must not decrease", vwhere, ki));
-            last_time = key.time;
-            curve.keys.push_back(key);
-          }
+          if (!read_keys(cv, vwhere, curve.keys)) return false;
           channel.curves.push_back(std::move(curve));
         }
         if (auto samples = c.find("samples"); samples != c.end()) {
@@ -504,20 +509,7 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
         if (!v.is_object()) return reader.Fail(vwhere + " must be an object");
         VisemeCurve curve;
         if (!reader.String(v, "viseme", curve.viseme, vwhere, true)) return false;
-        auto keys = v.find("keys");
-        if (keys == v.end() || !keys->is_array()) return reader.Fail(vwhere + ": 'keys' must be an array");
-        double last_time = -INFINITY;
-        for (size_t ki = 0; ki < keys->size(); ++ki) {
-          const json& k = (*keys)[ki];
-          if (!k.is_array() || k.size() != 2 || !k[0].is_number() || !k[1].is_number())
-            return reader.Fail(fmt::format("{}.keys[{}] must be [time, value]", vwhere, ki));
-          Key key{k[0].get<double>(), k[1].get<double>()};
-          if (!std::isfinite(key.time) || !std::isfinite(key.value) || key.value < 0 || key.value > 1)
-            return reader.Fail(fmt::format("{}.keys[{}]: value must be finite and in [0, 1]", vwhere, ki));
-          if (key.time < last_time) return reader.Fail(fmt::format("{}.keys[{}]: times must not decrease", vwhere, ki));
-          last_time = key.time;
-          curve.keys.push_back(key);
-        }
+        if (!read_keys(v, vwhere, curve.keys)) return false;
         track.visemes.push_back(std::move(curve));
       }
     }
