@@ -9,13 +9,10 @@ mien_library(mien_runtime
     src/nelder_mead.cpp src/pc2.cpp src/validate.cpp
     src/default_face.cpp src/head.cpp src/head_embed.cpp src/head_model.cpp
   PUBLIC Eigen3::Eigen mien_timeline mien_base)
-# The default head (runtime/head/, ICT-FaceKit, MIT) is assembled into the library with .incbin;
-# OBJECT_DEPENDS rebuilds head_embed.cpp when the asset or the AU table changes.
-set(MIEN_HEAD_ASSET ${CMAKE_CURRENT_SOURCE_DIR}/head/ict_head.mhead)
-set(MIEN_HEAD_AU_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/head/au_shapes.csv)
-set_source_files_properties(src/head_embed.cpp PROPERTIES
-  COMPILE_DEFINITIONS "MIEN_HEAD_ASSET=\"${MIEN_HEAD_ASSET}\";MIEN_HEAD_AU_TABLE=\"${MIEN_HEAD_AU_TABLE}\""
-  OBJECT_DEPENDS "${MIEN_HEAD_ASSET};${MIEN_HEAD_AU_TABLE}")
+# The default head (runtime/head/, ICT-FaceKit, MIT) is assembled into the library.
+mien_embed_files(SOURCE src/head_embed.cpp FILES
+  MIEN_HEAD_ASSET ${CMAKE_CURRENT_SOURCE_DIR}/head/ict_head.mhead
+  MIEN_HEAD_AU_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/head/au_shapes.csv)
 if(ZLIB_FOUND)
   # .obj.gz targets (the ICT shapes) are read directly when zlib is there.
   target_link_libraries(mien_runtime PRIVATE ZLIB::ZLIB)
