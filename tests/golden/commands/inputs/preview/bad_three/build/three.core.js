@@ -1,1 +1,0 @@
-// A three.core.js that cannot be inlined: it holds </script>.

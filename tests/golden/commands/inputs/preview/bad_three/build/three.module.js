@@ -1,2 +1,0 @@
-// A stand-in for three.module.js.
-export * from './three.core.js';
