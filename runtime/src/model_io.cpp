@@ -21,10 +21,6 @@ constexpr size_t kMaxUnits = 10000;
 constexpr JsonDomOptions kModelJson{/*max_depth=*/64, /*containers_count_themselves=*/false,
                                     /*refuse_duplicate_keys=*/true};
 
-const char* FormName(AuForm form) {
-  return form == AuForm::Rotation ? "rotation" : form == AuForm::Sampled ? "sampled" : "linear";
-}
-
 // Versions this build reads: 1 (linear and rotation) and 2 (adds "sampled").
 constexpr int kOldestReadableVersion = 1;
 
@@ -258,7 +254,7 @@ std::string ModelToJson(const AuModel& model) {
     json u;
     u["au"] = unit.au;
     u["side"] = SideSuffix(unit.side);
-    u["form"] = FormName(unit.form);
+    u["form"] = AuFormName(unit.form);
     if (unit.form == AuForm::Linear) {
       u["psi"] = {{"A", json::array({json::array({unit.psi.A(0, 0), unit.psi.A(0, 1), unit.psi.A(0, 2)}),
                                      json::array({unit.psi.A(1, 0), unit.psi.A(1, 1), unit.psi.A(1, 2)})})},

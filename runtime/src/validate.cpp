@@ -18,8 +18,6 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-const char* FormName(AuForm form) { return form == AuForm::Rotation ? "rotation" : "linear"; }
-
 }  // namespace
 
 ValidationRow ValidateUnit(const AuUnit& unit, const Positions& points, const Positions& truth,
@@ -27,7 +25,7 @@ ValidationRow ValidateUnit(const AuUnit& unit, const Positions& points, const Po
   ValidationRow row;
   row.au = unit.au;
   row.side = unit.side;
-  row.form = FormName(unit.form);
+  row.form = AuFormName(unit.form);
   row.method = unit.fit.method;
   Positions modelled = UnitDisplacements(unit, points, 1.0);
   Eigen::VectorXd true_length = truth.rowwise().norm();

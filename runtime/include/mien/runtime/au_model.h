@@ -62,6 +62,11 @@ struct SampledField {
 
 enum class AuForm { Linear, Rotation, Sampled };
 
+// The form's name in model files and reports: "linear", "rotation" or "sampled".
+inline const char* AuFormName(AuForm form) {
+  return form == AuForm::Rotation ? "rotation" : form == AuForm::Sampled ? "sampled" : "linear";
+}
+
 // Fit statistics stored with a fitted unit (all lengths in model units).
 struct FitStats {
   std::string method;  // "two-step-nelder-mead", "levenberg-marquardt", "hand", "sampled".
