@@ -18,6 +18,14 @@ set(MIEN_ARCH "portable" CACHE STRING "Instruction set: portable (default) or na
 set(MIEN_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address,undefined")
 option(MIEN_WITH_ESPEAK "Speech timing and WAV output through espeak-ng (its headers at build time, the library opened at run time)" ON)
 option(MIEN_WITH_GRETA "Greta face library import (libxml2)" ON)
+# Clean builds are dominated by the same header templates (nlohmann::json, fmt, gtest, Eigen)
+# instantiated and compiled again in every file; a unity build compiles each target's files in
+# batches of 8, so a template is compiled once per batch (CI builds the tree twice from scratch).
+option(MIEN_UNITY_BUILD "Compile each target's sources in batches of 8 (faster clean builds)" ON)
+if(MIEN_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 if(MIEN_ARCH STREQUAL "native")
   add_compile_options(-march=native)

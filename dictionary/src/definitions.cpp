@@ -158,14 +158,11 @@ void UnknownField(const Field& field, const char* const (&known)[N], const char*
   d.fix = FixIt{field.key_range, near};
 }
 
-// Entries per dictionary: far above any real one (the stdlib has a few hundred), low enough that
-// lookups and checks stay fast on hostile input.
-constexpr size_t kMaxEntries = 100000;
-
 void AddExpression(const Directive& d, const std::string& module, Dictionary& dictionary, Diagnostics& diagnostics) {
-  if (dictionary.entries().size() >= kMaxEntries) {
-    diagnostics.Emit(DiagKind::TooManyEntries, d.name_range,
-                     fmt::format("the dictionary already has {} entries, the limit; this one is dropped", kMaxEntries));
+  if (dictionary.entries().size() >= kMaxDictionaryEntries) {
+    diagnostics.Emit(
+        DiagKind::TooManyEntries, d.name_range,
+        fmt::format("the dictionary already has {} entries, the limit; this one is dropped", kMaxDictionaryEntries));
     return;
   }
   if (d.args.empty() || d.args[0].kind != Kind::Ident) {

@@ -18,7 +18,6 @@ constexpr int kFormatVersion = 1;
 // refuses duplicate keys, which nlohmann would otherwise resolve silently in favour of the last one.
 constexpr JsonDomOptions kDictionaryJson{/*max_depth=*/64, /*containers_count_themselves=*/false,
                                          /*refuse_duplicate_keys=*/true};
-constexpr size_t kMaxEntries = 100000;
 
 const char* LateralityName(Laterality l) { return l == Laterality::Left ? "L" : l == Laterality::Right ? "R" : "both"; }
 
@@ -177,10 +176,10 @@ bool ImportDictionaryJson(FileId file, Diagnostics& diagnostics, Dictionary& dic
     }
     const json& entries = Member(doc, "expressions", "document");
     if (!entries.is_array()) throw JsonError{"document.expressions must be an array"};
-    if (entries.size() > kMaxEntries) {
+    if (entries.size() > kMaxDictionaryEntries) {
       diagnostics.Emit(
           DiagKind::TooManyEntries, start,
-          fmt::format("document.expressions has {} entries; the limit is {}", entries.size(), kMaxEntries));
+          fmt::format("document.expressions has {} entries; the limit is {}", entries.size(), kMaxDictionaryEntries));
       return false;
     }
     for (size_t i = 0; i < entries.size(); ++i) {

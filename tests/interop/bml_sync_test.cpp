@@ -13,20 +13,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bml_xml_util.h"
 #include "interop_test_util.h"
 #include "mien/interop/bml.h"
 
 namespace mien::interop {
 namespace {
 
-std::string Attr(xmlNodePtr n, const char* name) {
-  xmlChar* v = xmlGetProp(n, reinterpret_cast<const xmlChar*>(name));
-  std::string s = v ? reinterpret_cast<const char*>(v) : "";
-  xmlFree(v);
-  return s;
-}
+using testing::Attr;
+using testing::Name;
+
 bool HasAttr(xmlNodePtr n, const char* name) { return xmlHasProp(n, reinterpret_cast<const xmlChar*>(name)); }
-std::string Name(xmlNodePtr n) { return reinterpret_cast<const char*>(n->name); }
 
 // One resolved block: the time of every sync point of every behaviour, by "id:sync".
 struct Resolved {

@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include "bml_xml_util.h"
 #include "interop_test_util.h"
 
 namespace mien::interop {
 namespace {
+
+using testing::Attr;
+using testing::Name;
 
 struct XmlDoc {
   explicit XmlDoc(const std::string& text)
@@ -17,14 +21,7 @@ struct XmlDoc {
   xmlDocPtr doc;
 };
 
-std::string Attr(xmlNodePtr n, const char* name) {
-  xmlChar* v = xmlGetProp(n, reinterpret_cast<const xmlChar*>(name));
-  std::string s = v ? reinterpret_cast<const char*>(v) : "";
-  xmlFree(v);
-  return s;
-}
 std::string Ns(xmlNodePtr n) { return n->ns ? reinterpret_cast<const char*>(n->ns->href) : ""; }
-std::string Name(xmlNodePtr n) { return reinterpret_cast<const char*>(n->name); }
 
 std::vector<xmlNodePtr> Elements(xmlNodePtr parent) {
   std::vector<xmlNodePtr> out;

@@ -8,10 +8,13 @@
 
 #include "mien/runtime/deform.h"
 #include "mien/runtime/model_io.h"
+#include "model_test_util.h"
 #include "test_util.h"
 
 namespace mien::runtime {
 namespace {
+
+using testing::ParseModelText;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -45,26 +48,13 @@ Positions Line() {
   return p;
 }
 
-struct Parsed {
-  SourceManager sources;
-  Diagnostics diagnostics{sources};
-  std::optional<AuModel> model;
-  std::string text() const { return testing::Text(diagnostics); }
-};
-
-std::unique_ptr<Parsed> Parse(const std::string& json) {
-  auto p = std::make_unique<Parsed>();
-  p->model = ParseModel("m.json", json, p->sources, p->diagnostics);
-  return p;
-}
-
 TEST(HeadSampled, JsonRoundTrip) {
   AuModel model;
   model.units_list = {SampledJaw()};
   const std::string json = ModelToJson(model);
   EXPECT_NE(json.find("\"version\": 2"), std::string::npos);
   EXPECT_NE(json.find("\"form\": \"sampled\""), std::string::npos);
-  auto p = Parse(json);
+  auto p = ParseModelText(json);
   ASSERT_TRUE(p->model) << p->text();
   const SampledField& a = model.units_list[0].sampled;
   const SampledField& b = p->model->units_list[0].sampled;
@@ -85,23 +75,23 @@ TEST(HeadSampled, VersionOneStillReadsAndCannotBeSampled) {
   const std::string rotation =
       "{\"au\":26,\"side\":\"\",\"form\":\"rotation\",\"rotation\":{\"pivot\":[0,0,0],\"axis\":[1,0,0],"
       "\"max_angle_rad\":0.1,\"falloff_direction\":[0,-1,0],\"full_at\":1,\"zero_at\":0}}";
-  auto old = Parse("{\"format\":\"mien-au-model\",\"version\":1,\"aus\":[" + rotation + "]}");
+  auto old = ParseModelText("{\"format\":\"mien-au-model\",\"version\":1,\"aus\":[" + rotation + "]}");
   ASSERT_TRUE(old->model) << old->text();
   EXPECT_EQ(old->model->units_list[0].form, AuForm::Rotation);
   const std::string sampled =
       "{\"au\":27,\"side\":\"\",\"form\":\"sampled\",\"sampled\":{\"vertex_count\":3,\"indices\":[0],\"deltas\":[1,2,3]"
       "}}";
-  auto v1 = Parse("{\"format\":\"mien-au-model\",\"version\":1,\"aus\":[" + sampled + "]}");
+  auto v1 = ParseModelText("{\"format\":\"mien-au-model\",\"version\":1,\"aus\":[" + sampled + "]}");
   EXPECT_FALSE(v1->model);
   EXPECT_NE(v1->text().find("aus[0].form: must be \"linear\" or \"rotation\" (version 1)"), std::string::npos)
       << v1->text();
-  auto v3 = Parse("{\"format\":\"mien-au-model\",\"version\":3,\"aus\":[]}");
+  auto v3 = ParseModelText("{\"format\":\"mien-au-model\",\"version\":3,\"aus\":[]}");
   EXPECT_NE(v3->text().find("version: this build reads versions 1 to 2"), std::string::npos) << v3->text();
 }
 
 TEST(HeadSampled, RefusesBadSampledUnits) {
   auto refusal = [](const std::string& sampled) {
-    auto p = Parse(
+    auto p = ParseModelText(
         "{\"format\":\"mien-au-model\",\"version\":2,\"aus\":[{\"au\":27,\"side\":\"\",\"form\":\"sampled\","
         "\"sampled\":" +
         sampled + "}]}");

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "model_test_util.h"
 #include "test_util.h"
 
 namespace mien::runtime {
 namespace {
+
+using testing::ParseModelText;
 
 AuModel Sample() {
   AuModel model;
@@ -35,22 +38,9 @@ AuModel Sample() {
   return model;
 }
 
-struct Parsed {
-  SourceManager sources;
-  Diagnostics diagnostics{sources};
-  std::optional<AuModel> model;
-  std::string text() const { return testing::Text(diagnostics); }
-};
-
-std::unique_ptr<Parsed> Parse(const std::string& json) {
-  auto p = std::make_unique<Parsed>();
-  p->model = ParseModel("m.json", json, p->sources, p->diagnostics);
-  return p;
-}
-
 TEST(ModelIo, RoundTrip) {
   AuModel model = Sample();
-  auto p = Parse(ModelToJson(model));
+  auto p = ParseModelText(ModelToJson(model));
   ASSERT_TRUE(p->model) << p->text();
   ASSERT_EQ(p->model->units_list.size(), 2u);
   const AuUnit& a = p->model->units_list[0];
@@ -70,29 +60,32 @@ TEST(ModelIo, RejectsBadMembersByPath) {
   std::string json = ModelToJson(Sample());
   std::string bad_b = json;
   bad_b.replace(bad_b.find("2.0,"), 4, "-2.0,");  // B(0,0) < 0: not positive definite.
-  EXPECT_FALSE(Parse(bad_b)->model);
-  EXPECT_NE(Parse(bad_b)->text().find("aus[0].phi.B: not positive definite"), std::string::npos)
-      << Parse(bad_b)->text();
+  EXPECT_FALSE(ParseModelText(bad_b)->model);
+  EXPECT_NE(ParseModelText(bad_b)->text().find("aus[0].phi.B: not positive definite"), std::string::npos)
+      << ParseModelText(bad_b)->text();
   std::string nan = json;
   nan.replace(nan.find("\"eta\": 0.9"), 10, "\"eta\": null");
-  EXPECT_NE(Parse(nan)->text().find("aus[0].phi.eta: not a number"), std::string::npos) << Parse(nan)->text();
-  EXPECT_NE(
-      Parse("{\"format\":\"mien-au-model\",\"version\":3,\"aus\":[]}")->text().find("this build reads versions 1 to 2"),
-      std::string::npos);
-  EXPECT_NE(Parse("{\"format\":\"mien-au-model\",\"format\":\"x\"}")->text().find("duplicate key \"format\""),
+  EXPECT_NE(ParseModelText(nan)->text().find("aus[0].phi.eta: not a number"), std::string::npos)
+      << ParseModelText(nan)->text();
+  EXPECT_NE(ParseModelText("{\"format\":\"mien-au-model\",\"version\":3,\"aus\":[]}")
+                ->text()
+                .find("this build reads versions 1 to 2"),
+            std::string::npos);
+  EXPECT_NE(ParseModelText("{\"format\":\"mien-au-model\",\"format\":\"x\"}")->text().find("duplicate key \"format\""),
             std::string::npos);
   std::string twice =
       "{\"format\":\"mien-au-model\",\"version\":1,\"aus\":[" +
       std::string(
           "{\"au\":26,\"side\":\"\",\"form\":\"rotation\",\"rotation\":{\"pivot\":[0,0,0],\"axis\":[1,0,0],"
           "\"max_angle_rad\":0.1,\"falloff_direction\":[0,-1,0],\"full_at\":1,\"zero_at\":0}}");
-  EXPECT_NE(Parse(twice + "," + twice.substr(twice.find('[') + 1) + "]}")->text().find("aus[1]: AU26 appears twice"),
-            std::string::npos)
-      << Parse(twice + "," + twice.substr(twice.find('[') + 1) + "]}")->text();
+  EXPECT_NE(
+      ParseModelText(twice + "," + twice.substr(twice.find('[') + 1) + "]}")->text().find("aus[1]: AU26 appears twice"),
+      std::string::npos)
+      << ParseModelText(twice + "," + twice.substr(twice.find('[') + 1) + "]}")->text();
 }
 
 TEST(ModelIo, SyntaxErrorHasLineAndColumn) {
-  auto p = Parse("{\n  \"format\": \"mien-au-model\",\n  \"version\": 1,,\n}");
+  auto p = ParseModelText("{\n  \"format\": \"mien-au-model\",\n  \"version\": 1,,\n}");
   EXPECT_FALSE(p->model);
   EXPECT_EQ(p->text().substr(0, 10), "m.json:3:1");
 }

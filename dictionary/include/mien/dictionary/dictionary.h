@@ -63,6 +63,10 @@ struct Expression {
 // Default longest plausible apex (seconds) for a category.
 double DefaultMaxHold(const std::string& category);
 
+// Entries per dictionary, whatever they are read from (definitions, JSON): far above any real one
+// (the stdlib has a few hundred), low enough that lookups and checks stay fast on hostile input.
+inline constexpr size_t kMaxDictionaryEntries = 100000;
+
 // The catalogue plus the entries, indexed for lookup.
 class Dictionary {
  public:
