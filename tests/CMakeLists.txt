@@ -1,3 +1,15 @@
+# The suite's own files need no -O2: the libraries they test are built as shipped, and test code
+# (gtest macros, JSON fixtures) costs twice the compile time at -O2 -g for no faster run.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(MIEN_TEST_CXX_FLAGS_DEFAULT "-O1 -gline-tables-only")
+else()
+  set(MIEN_TEST_CXX_FLAGS_DEFAULT "-O1 -g1")
+endif()
+set(MIEN_TEST_CXX_FLAGS "${MIEN_TEST_CXX_FLAGS_DEFAULT}" CACHE STRING
+    "Compile flags appended for the test suite's own sources (after the build type's)")
+separate_arguments(MIEN_TEST_CXX_FLAGS_LIST UNIX_COMMAND "${MIEN_TEST_CXX_FLAGS}")
+add_compile_options(${MIEN_TEST_CXX_FLAGS_LIST})
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

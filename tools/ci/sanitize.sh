@@ -19,7 +19,12 @@ JOBS="${SANITIZE_JOBS:-2}"
 MIEN_EXTRA_PACKAGES="${MIEN_EXTRA_PACKAGES:-} clang libclang-rt-14-dev" source "$ROOT/tools/deps.sh"
 command -v clang++ >/dev/null || { echo "sanitize.sh: clang++ not found (Debian: clang)" >&2; exit 2; }
 echo "== configure ($BUILD)"
+# -O1 and line tables are what AddressSanitizer's documentation asks for (readable reports at
+# useful speed); full debug information would double the link time for no better report. The
+# suite's own files at -O0: under the sanitizers they cost twice the compile time at -O1 and run
+# in a small part of the stage.
 cmake -S "$ROOT/tests/fuzz" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DMIEN_TEST_CXX_FLAGS="-O0 -gline-tables-only" \
   -DMIEN_FUZZ_WITH_TESTS=ON -DMIEN_BUILD_RUNTIME=ON >/dev/null
 echo "== build"
 cmake --build "$BUILD" -j"$JOBS"
