@@ -146,7 +146,39 @@ export function decodeBundle(b) {
     const mime = str(b.audio.mime, 'audio.mime');
     audio = { mime, bytes: bytesOf(b.audio.data, 'audio.data') };
   }
-  return { title: b.title === undefined ? (script && script.file) || 'mien preview' : str(b.title, 'title'), fps, duration, frames, mesh, morphs, tracks, script, diagnostics, audio };
+  const inspect = b.inspect === undefined ? null : decodeInspect(b.inspect, nv);
+  return { title: b.title === undefined ? (script && script.file) || 'mien preview' : str(b.title, 'title'), fps, duration, frames, mesh, morphs, tracks, script, diagnostics, audio, inspect };
+}
+
+// The model made visible (docs/preview-bundle.md, "inspect"): per unit phi (V) and Psi (V x 3)
+// as the runtime computed them, the arrow vertices, and the true shapes' errors and figures.
+function decodeInspect(x, nv) {
+  const units = arr(x.units, 'inspect.units').map((u, k) => {
+    const p = `inspect.units[${k}]`;
+    const o = { name: str(u.name, p + '.name'), form: str(u.form, p + '.form'), method: u.method === undefined ? '' : str(u.method, p + '.method'),
+      phi: typed(Float32Array, u.phi, p + '.phi', nv), psi: typed(Float32Array, u.psi, p + '.psi', nv * 3), arrows: typed(Uint32Array, u.arrows, p + '.arrows') };
+    for (let i = 0; i < o.arrows.length; i++) if (o.arrows[i] >= nv) fail(p + '.arrows', `vertex ${o.arrows[i]} is not below ${nv}`);
+    o.maxPhi = 0;
+    for (let i = 0; i < nv; i++) { if (!(o.phi[i] >= 0)) fail(p + '.phi', `value ${o.phi[i]} at ${i} is not >= 0`); if (o.phi[i] > o.maxPhi) o.maxPhi = o.phi[i]; }
+    o.truths = arr(u.truths || [], p + '.truths').map((t, j) => {
+      const q = `${p}.truths[${j}]`;
+      if (!t.row || typeof t.row !== 'object') fail(q + '.row', 'missing');
+      const e = { row: t.row, vertices: null, errors: null, maxError: 0 };
+      if (t.vertices !== undefined) {
+        e.vertices = typed(Uint32Array, t.vertices, q + '.vertices');
+        e.errors = typed(Float32Array, t.errors, q + '.errors', e.vertices.length);
+        for (let i = 0; i < e.vertices.length; i++) {
+          if (e.vertices[i] >= nv) fail(q + '.vertices', `vertex ${e.vertices[i]} is not below ${nv}`);
+          if (e.errors[i] > e.maxError) e.maxError = e.errors[i];
+        }
+      }
+      return e;
+    });
+    return o;
+  });
+  if (!units.length) fail('inspect.units', 'needs at least one unit');
+  return { lengthUnit: x.length_unit === undefined ? '' : str(x.length_unit, 'inspect.length_unit'),
+    mmPerUnit: x.mm_per_unit === undefined ? 0 : num(x.mm_per_unit, 'inspect.mm_per_unit', 0), units, validation: x.validation || null };
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -172,6 +204,11 @@ export function parseHash(hash) {
   out.cameras = q.cameras ? list('cameras') : [];
   // Each cell's track (a contact sheet of a dialogue shows each emblem on its speaker's face).
   out.tracks = q.tracks ? list('tracks').map(Number) : [];
+  // Inspect mode: the unit (index or name), the intensity, what the colours show, the arrows.
+  out.unit = q.unit === undefined ? null : q.unit;
+  out.tau = q.tau === undefined || q.tau === '' ? null : Number(q.tau);
+  out.show = q.show === 'error' || q.show === 'density' ? q.show : null;
+  out.arrows = q.arrows === undefined ? null : q.arrows !== '0';
   if (q.size) {
     const m = /^(\d+)x(\d+)$/.exec(q.size);
     if (m) out.size = [Number(m[1]), Number(m[2])];
@@ -292,6 +329,7 @@ class Face {
       g2.setIndex(indexAttr);
       for (const [a, c, m] of ranges2) g2.addGroup(a, c, m);
       g2.boundingBox = g.boundingBox; g2.boundingSphere = g.boundingSphere;
+      this.geometry2 = g2;
       const second = new THREE.Mesh(g2, mats2);
       second.receiveShadow = true;
       this.object.add(second);
@@ -533,6 +571,7 @@ class Viewer {
     this.buildText();
     this.buildDiagnostics();
     this.buildControls();
+    this.inspector = bundle.inspect ? new Inspector(this) : null;
     this.dirty = true;
     this.readyPending = false;
     window.addEventListener('resize', () => this.layout());
@@ -738,6 +777,7 @@ class Viewer {
     this.layout();
     this.setCamera(h.camera || this.cameraName);
     if (h.t !== null && Number.isFinite(h.t)) { this.pause(); this.seek(h.t); }
+    if (this.inspector) this.inspector.applyHash(h);
     this.readyPending = true;
     this.dirty = true;
   }
@@ -805,7 +845,8 @@ class Viewer {
       r.setScissorTest(false);
       this.camera.position.copy(saved.position); this.camera.lookAt(saved.target);
     } else {
-      this.face.setWeights(weightsAt(this.b, this.track, this.t, this.weights));
+      if (this.inspector) this.inspector.apply();
+      else this.face.setWeights(weightsAt(this.b, this.track, this.t, this.weights));
       r.render(this.scene, this.camera);
     }
   }
@@ -948,6 +989,169 @@ class Viewer {
     const active = drivers.filter((em) => em.start <= t && t <= em.end);
     const names = (active.length ? active : drivers).map((em) => `${em.name} ${em.start.toFixed(2)}–${em.end.toFixed(2)} s`).join(', ');
     return `${lane.tr.speaker} · AU${ch.au}${ch.side ? ' ' + ch.side : ''} = ${v.toFixed(3)} at ${t.toFixed(3)} s${names ? ' · ' + names : ''}`;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inspect mode: one unit of the model on the face. The bundle carries phi and Psi per vertex as
+// the runtime evaluates them; the page moves the mesh by phi * Psi * tau (the unit's displacement
+// at the slider's intensity, exact for the linear form), paints phi or the error at each scored
+// vertex as vertex colours and draws Psi as line segments at the bundle's arrow vertices.
+
+// Dark blue, blue, teal, yellow, red: the ramp of #inspect-ramp in style.css, in linear RGB.
+const RAMP = [[0x0d, 0x0d, 0x59], [0x1a, 0x66, 0xe6], [0x1a, 0xcc, 0x99], [0xf2, 0xd9, 0x1a], [0xd9, 0x1a, 0x1a]].map((c) => new THREE.Color(c[0] / 255, c[1] / 255, c[2] / 255).convertSRGBToLinear());
+const UNSCORED = new THREE.Color(0.35, 0.35, 0.35).convertSRGBToLinear();
+
+function ramp(u, out) {
+  const x = Math.min(Math.max(u, 0), 1) * (RAMP.length - 1);
+  const i = Math.min(Math.floor(x), RAMP.length - 2);
+  return out.copy(RAMP[i]).lerp(RAMP[i + 1], x - i);
+}
+
+class Inspector {
+  constructor(viewer) {
+    this.v = viewer;
+    this.data = viewer.b.inspect;
+    this.unit = 0; this.tau = 1; this.show = 'density'; this.arrowsOn = true;
+    const face = viewer.face;
+    const nv = viewer.b.mesh.vertices;
+    this.colours = new Float32Array(nv * 3);
+    this.colourAttr = new THREE.BufferAttribute(this.colours, 3);
+    face.geometry.setAttribute('color', this.colourAttr);
+    if (face.geometry2) face.geometry2.setAttribute('color', this.colourAttr);
+    // The colours carry the information: a white, rough, sheen-free material shows them as they are.
+    for (const m of face.materials) { m.vertexColors = true; m.color.set(0xffffff); m.sheen = 0; m.clearcoat = 0; m.roughness = 0.8; m.needsUpdate = true; }
+    let most = 0;
+    for (const u of this.data.units) most = Math.max(most, u.arrows.length);
+    this.arrowPos = new Float32Array(Math.max(1, most) * 6);
+    const lg = new THREE.BufferGeometry();
+    this.arrowAttr = new THREE.BufferAttribute(this.arrowPos, 3);
+    this.arrowAttr.setUsage(THREE.DynamicDrawUsage);
+    lg.setAttribute('position', this.arrowAttr);
+    this.lines = new THREE.LineSegments(lg, new THREE.LineBasicMaterial({ color: 0xffffff }));
+    this.lines.frustumCulled = false;
+    viewer.scene.add(this.lines);
+    // The longest arrow (at the largest phi) is 8 % of the head's radius: long enough to read a
+    // direction, short enough not to cover the face.
+    this.arrowLength = 0.08 * face.geometry.boundingSphere.radius;
+    document.body.classList.add('inspecting');
+    const $ = viewer.$;
+    $('inspect').hidden = false;
+    const sel = $('inspect-unit');
+    this.data.units.forEach((u, i) => { const o = document.createElement('option'); o.value = String(i); o.textContent = u.name + (u.truths.length ? ' *' : ''); sel.appendChild(o); });
+    sel.addEventListener('change', () => this.set({ unit: Number(sel.value) }));
+    $('inspect-show').addEventListener('change', (e) => this.set({ show: e.target.value }));
+    $('inspect-tau').addEventListener('input', (e) => this.set({ tau: Number(e.target.value) }));
+    $('inspect-arrows').addEventListener('change', (e) => this.set({ arrows: e.target.checked }));
+    this.updatePanel();
+  }
+
+  get current() { return this.data.units[this.unit]; }
+  // The true shape of the current unit that has per-vertex errors, or null.
+  get truth() { return this.current.truths.find((t) => t.errors) || null; }
+
+  applyHash(h) {
+    const change = {};
+    if (h.unit !== null) {
+      const byName = this.data.units.findIndex((u) => u.name === h.unit);
+      const k = byName >= 0 ? byName : /^\d+$/.test(h.unit) ? Number(h.unit) : -1;
+      if (k >= 0 && k < this.data.units.length) change.unit = k;
+      else console.warn(`mien preview: no unit "${h.unit}"`);
+    }
+    if (h.tau !== null && Number.isFinite(h.tau)) change.tau = Math.min(Math.max(h.tau, 0), 1);
+    if (h.show) change.show = h.show;
+    if (h.arrows !== null) change.arrows = h.arrows;
+    this.set(change);
+  }
+
+  set({ unit, tau, show, arrows }) {
+    if (unit !== undefined) this.unit = unit;
+    if (tau !== undefined) this.tau = tau;
+    if (show !== undefined) this.show = show;
+    if (arrows !== undefined) this.arrowsOn = arrows;
+    this.updatePanel();
+    this.v.dirty = true;
+  }
+
+  apply() {
+    const u = this.current, face = this.v.face;
+    const p = face.position, base = face.base, n = base.length / 3, tau = this.tau;
+    for (let i = 0; i < n; i++) {
+      const s = u.phi[i] * tau;
+      p[3 * i] = base[3 * i] + s * u.psi[3 * i];
+      p[3 * i + 1] = base[3 * i + 1] + s * u.psi[3 * i + 1];
+      p[3 * i + 2] = base[3 * i + 2] + s * u.psi[3 * i + 2];
+    }
+    face.positionAttr.needsUpdate = true;
+    face.geometry.computeVertexNormals();
+    const c = new THREE.Color();
+    const truth = this.show === 'error' ? this.truth : null;
+    if (truth) {
+      for (let i = 0; i < n; i++) this.colours.set([UNSCORED.r, UNSCORED.g, UNSCORED.b], 3 * i);
+      const top = truth.maxError || 1;
+      for (let j = 0; j < truth.vertices.length; j++) { ramp(truth.errors[j] / top, c); this.colours.set([c.r, c.g, c.b], 3 * truth.vertices[j]); }
+    } else {
+      const top = u.maxPhi || 1;
+      for (let i = 0; i < n; i++) { ramp(u.phi[i] / top, c); this.colours.set([c.r, c.g, c.b], 3 * i); }
+    }
+    this.colourAttr.needsUpdate = true;
+    // Arrows start at the displaced vertex, slightly off the surface along its normal so the
+    // surface does not hide them, and are as long as phi is large.
+    const normals = face.geometry.getAttribute('normal').array;
+    const lift = 0.004 * face.geometry.boundingSphere.radius;
+    const k = this.arrowsOn ? u.arrows.length : 0;
+    for (let j = 0; j < k; j++) {
+      const i = u.arrows[j];
+      const len = this.arrowLength * (u.maxPhi > 0 ? u.phi[i] / u.maxPhi : 0);
+      for (let d = 0; d < 3; d++) {
+        const a = p[3 * i + d] + lift * normals[3 * i + d];
+        this.arrowPos[6 * j + d] = a;
+        this.arrowPos[6 * j + 3 + d] = a + len * u.psi[3 * i + d];
+      }
+    }
+    this.lines.geometry.setDrawRange(0, 2 * k);
+    this.arrowAttr.needsUpdate = true;
+    this.lines.visible = k > 0;
+  }
+
+  // The figures of `mien validate` for the current unit, each cell's exact value in data-value.
+  updatePanel() {
+    const $ = this.v.$;
+    const u = this.current, d = this.data;
+    $('inspect-unit').value = String(this.unit);
+    $('inspect-show').value = this.show;
+    $('inspect-tau').value = String(this.tau);
+    $('inspect-tau-value').textContent = this.tau.toFixed(2);
+    $('inspect-arrows').checked = this.arrowsOn;
+    const truth = this.show === 'error' ? this.truth : null;
+    const len = (x) => `${x.toPrecision(3)} ${d.lengthUnit}${d.mmPerUnit > 0 ? ` (${(x * d.mmPerUnit).toPrecision(3)} mm)` : ''}`;
+    $('inspect-legend-low').textContent = truth ? 'error 0' : 'phi 0';
+    $('inspect-legend-high').textContent = truth ? len(truth.maxError) : `${u.maxPhi.toPrecision(3)}${u.form === 'linear' ? '' : ' ' + d.lengthUnit}`;
+    $('inspect-form').textContent = `${u.name}: ${u.form} form${u.method ? `, fitted by ${u.method}` : ''}; ${u.arrows.length} arrows` +
+      (u.form === 'linear' ? '' : ' (no density in this form: the colours show the displacement at tau = 1, the mesh moves along its chord)');
+    const table = $('inspect-numbers');
+    table.textContent = '';
+    if (!u.truths.length) {
+      const tr = document.createElement('tr'); tr.className = 'none';
+      const td = document.createElement('td'); td.textContent = d.validation ? 'no true shape for this unit' : 'no true shapes given (--target, --ict-dir)';
+      tr.appendChild(td); table.appendChild(tr);
+    }
+    const fields = [['unit', 'shape', null], ['scored', 'scored vertices', null], ['mean_error', 'mean error', len], ['max_error', 'max error', len],
+      ['mean_movement', 'mean movement', len], ['max_movement', 'max movement', len],
+      ['mean_error_over_max_movement', 'mean error / max movement', (x) => x.toFixed(3)], ['max_error_over_max_movement', 'max error / max movement', (x) => x.toFixed(3)]];
+    u.truths.forEach((t, j) => {
+      for (const [key, label, format] of fields) {
+        if (t.row[key] === undefined) continue;
+        const tr = document.createElement('tr');
+        const th = document.createElement('th'); th.textContent = label;
+        const td = document.createElement('td');
+        td.dataset.truth = String(j); td.dataset.key = key; td.dataset.value = JSON.stringify(t.row[key]);
+        td.textContent = format && typeof t.row[key] === 'number' ? format(t.row[key]) : String(t.row[key]);
+        tr.append(th, td); table.appendChild(tr);
+      }
+    });
+    const v = d.validation;
+    $('inspect-summary').textContent = v ? `Scored: ${v.vertices}, threshold ${v.threshold}. All shapes: ${v.summary && v.summary.line ? v.summary.line : ''}` : '';
   }
 }
 

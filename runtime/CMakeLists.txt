@@ -6,7 +6,7 @@ mien_library(mien_runtime
   SOURCES
     src/align.cpp src/animate.cpp src/au_targets.cpp src/deform.cpp src/fit.cpp
     src/fit_refine.cpp src/forms.cpp src/markers.cpp src/mesh_io.cpp src/model_io.cpp
-    src/nelder_mead.cpp src/pc2.cpp src/validate.cpp
+    src/inspect.cpp src/nelder_mead.cpp src/pc2.cpp src/validate.cpp
     src/default_face.cpp src/head.cpp src/head_embed.cpp src/head_model.cpp
   PUBLIC Eigen3::Eigen mien_timeline mien_base)
 # The default head (runtime/head/, ICT-FaceKit, MIT) is assembled into the library with .incbin;

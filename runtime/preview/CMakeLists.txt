@@ -2,7 +2,7 @@
 # through the runtime's binding (animate.h) so that the page shows what `mien render` renders,
 # and the assembly of the self-contained page from preview/ and three.js.
 mien_library(mien_preview
-  SOURCES src/bundle.cpp src/page.cpp src/page_embed.cpp
+  SOURCES src/bundle.cpp src/inspect.cpp src/page.cpp src/page_embed.cpp
   PUBLIC mien_runtime mien_timeline mien_base)
 # The page's own files (preview/) are assembled into the library with .incbin, like the default
 # head, so that `mien` needs no data file for them wherever it is installed; OBJECT_DEPENDS

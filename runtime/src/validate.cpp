@@ -22,6 +22,10 @@ const char* FormName(AuForm form) { return form == AuForm::Rotation ? "rotation"
 
 }  // namespace
 
+Eigen::VectorXd VertexErrors(const AuUnit& unit, const Positions& points, const Positions& truth) {
+  return (UnitDisplacements(unit, points, 1.0) - truth).rowwise().norm();
+}
+
 ValidationRow ValidateUnit(const AuUnit& unit, const Positions& points, const Positions& truth,
                            const ValidationOptions& options) {
   ValidationRow row;
@@ -32,7 +36,7 @@ ValidationRow ValidateUnit(const AuUnit& unit, const Positions& points, const Po
   Positions modelled = UnitDisplacements(unit, points, 1.0);
   Eigen::VectorXd true_length = truth.rowwise().norm();
   Eigen::VectorXd model_length = modelled.rowwise().norm();
-  Eigen::VectorXd error = (modelled - truth).rowwise().norm();
+  Eigen::VectorXd error = VertexErrors(unit, points, truth);
   row.max_movement = true_length.size() ? true_length.maxCoeff() : 0;
   const double cut = options.threshold * row.max_movement;
   double error_sum = 0, movement_sum = 0;

@@ -39,3 +39,10 @@ if(MIEN_BUILD_RUNTIME)
   set_tests_properties(preview_mien_page PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node
     TIMEOUT 900 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
 endif()
+if(MIEN_BUILD_RUNTIME)
+  # `mien preview --inspect`: a model's units on a synthetic head against true shapes, in Chromium.
+  add_test(NAME preview_inspect_page
+    COMMAND sh ${_run} ${MIEN_PREVIEW_NODE_DIR} --browser ${CMAKE_CURRENT_SOURCE_DIR}/mien_inspect.test.mjs)
+  set_tests_properties(preview_inspect_page PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node
+    TIMEOUT 900 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
+endif()

@@ -6,9 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/preview/bundle.h"
+#include "mien/preview/inspect.h"
 #include "mien/preview/page.h"
 #include "mien/runtime/deform.h"
 #include "mien/runtime/head.h"
+#include "mien/runtime/inspect.h"
+#include "mien/runtime/validate.h"
 
 namespace mien::preview {
 namespace {
@@ -203,6 +206,107 @@ TEST(PreviewBundle, RefusesAnOversizedBundleBeforeEncoding) {
   const Diagnostic& d = diagnostics.all().back();
   EXPECT_EQ(d.kind, DiagKind::OutputTooLarge);
   EXPECT_EQ(d.path, "out.html");
+}
+
+// The inspect member of a face with one linear unit (AU1 left) beside the sampled AU12: phi and Psi
+// are the runtime's maps as float32, the arrows its ArrowVertices, and the true shape's row is
+// byte for byte what `mien validate --json` writes for it (ValidationJson).
+TEST(PreviewInspect, CarriesTheRuntimesMapsAndValidatesFigures) {
+  Fixture f;
+  runtime::AuUnit brow;
+  brow.au = 1;
+  brow.side = Side::Left;
+  brow.psi.c << 0, M_PI / 2;  // Up (+y).
+  brow.phi.eta = 0.3;
+  brow.phi.m << 1, 1, 0;
+  f.face.model.units_list.push_back(brow);
+  const runtime::AuUnit& unit = f.face.model.units_list.back();
+  InspectInput input;
+  input.face = &f.face;
+  InspectTruth truth;
+  truth.unit = &unit;
+  truth.vertices = {1, 2, 3};
+  runtime::Positions points(3, 3), moved(3, 3);
+  for (int i = 0; i < 3; ++i) points.row(i) = f.face.mesh.vertices.row(i + 1);
+  moved << 0, 0.1, 0, 0, 0.25, 0, 0, 0.1, 0;
+  truth.errors = runtime::VertexErrors(unit, points, moved);
+  truth.row = runtime::ValidateUnit(unit, points, moved, input.options);
+  truth.row.name = "AU1_L (brow)";
+  input.truths = {truth};
+  input.scored_text = "vertices 1-3";
+  SourceManager sources;
+  Diagnostics diagnostics(sources);
+  std::string text;
+  ASSERT_TRUE(MakeInspect(input, "inspect.html", text, diagnostics));
+  const json doc = json::parse(text);
+  ASSERT_EQ(doc["units"].size(), 2u);
+  const json& u = doc["units"][1];
+  EXPECT_EQ(u["name"], "AU1_L");
+  EXPECT_EQ(u["form"], "linear");
+  const std::vector<float> phi = DecodeArray<float>(u["phi"]), psi = DecodeArray<float>(u["psi"]);
+  const Eigen::VectorXd want_phi = runtime::DensityMap(unit, f.face.mesh.vertices);
+  ASSERT_EQ(phi.size(), 4u);
+  ASSERT_EQ(psi.size(), 12u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(phi[size_t(i)], float(want_phi(i))) << i;
+    EXPECT_NEAR(psi[size_t(3 * i + 1)], 1.0f, 1e-6) << i;
+  }
+  EXPECT_EQ(DecodeArray<uint32_t>(u["arrows"]), (std::vector<uint32_t>{0, 1, 2, 3}));
+  ASSERT_EQ(u["truths"].size(), 1u);
+  EXPECT_EQ(DecodeArray<uint32_t>(u["truths"][0]["vertices"]), (std::vector<uint32_t>{1, 2, 3}));
+  const std::vector<float> errors = DecodeArray<float>(u["truths"][0]["errors"]);
+  ASSERT_EQ(errors.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(errors[size_t(i)], float(truth.errors(i)));
+  const json validate = json::parse(runtime::ValidationJson({truth.row}, input.options, input.scored_text));
+  EXPECT_EQ(u["truths"][0]["row"], validate["rows"][0]);
+  EXPECT_EQ(doc["validation"]["summary"], validate["summary"]);
+  EXPECT_EQ(doc["validation"]["vertices"], "vertices 1-3");
+  // The sampled unit has no truth; its map is the length of its displacement at tau = 1.
+  EXPECT_FALSE(doc["units"][0].contains("truths"));
+  EXPECT_EQ(DecodeArray<float>(doc["units"][0]["phi"]), (std::vector<float>{0, 0, 0.001f, 0.5f}));
+
+  // Spliced into a bundle as its last member, the whole stays one JSON document.
+  BundleInput bundle_input;
+  bundle_input.timeline = &f.timeline;
+  bundle_input.face = &f.face;
+  bundle_input.inspect_json = text;
+  std::string bundle;
+  BundleSummary summary;
+  ASSERT_TRUE(MakeBundle(bundle_input, "inspect.html", bundle, summary, diagnostics));
+  EXPECT_EQ(json::parse(bundle)["inspect"], doc);
+}
+
+TEST(PreviewInspect, RefusesTooLargeAModelAndForeignVerticesBeforeTheWork) {
+  Fixture f;
+  // 1000 vertices x 2001 units: 1000 products past the limit.
+  f.face.mesh.vertices = runtime::Positions::Zero(1000, 3);
+  f.face.model.units_list.resize(2001, f.face.model.units_list[0]);
+  InspectInput input;
+  input.face = &f.face;
+  SourceManager sources;
+  Diagnostics diagnostics(sources);
+  std::string text;
+  EXPECT_FALSE(MakeInspect(input, "big.html", text, diagnostics));
+  EXPECT_TRUE(text.empty());
+  ASSERT_EQ(diagnostics.all().size(), 1u);
+  EXPECT_EQ(diagnostics.all()[0].kind, DiagKind::OutputTooLarge);
+  EXPECT_EQ(diagnostics.all()[0].path, "big.html");
+  EXPECT_EQ(diagnostics.all()[0].message,
+            "inspecting 2001 units on 1000 vertices is 2001000 vertex x unit products, more than the limit of 2000000 "
+            "(docs/limits.md)");
+
+  Fixture g;
+  InspectTruth truth;
+  truth.unit = &g.face.model.units_list[0];
+  truth.vertices = {0, 4};
+  truth.errors = Eigen::VectorXd::Zero(2);
+  input.face = &g.face;
+  input.truths = {truth};
+  Diagnostics again(sources);
+  EXPECT_FALSE(MakeInspect(input, "x.html", text, again));
+  ASSERT_EQ(again.all().size(), 1u);
+  EXPECT_EQ(again.all()[0].kind, DiagKind::TopologyMismatch);
+  EXPECT_EQ(again.all()[0].message, "the true shapes are scored on vertex 4, but the face has 4 vertices");
 }
 
 TEST(PreviewBundle, DefaultHeadPartsCoverEveryTriangle) {

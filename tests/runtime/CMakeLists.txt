@@ -8,6 +8,7 @@ add_executable(runtime_tests
   deform_test.cpp
   fit_test.cpp
   forms_test.cpp
+  inspect_test.cpp
   head_asset_test.cpp
   head_sampled_test.cpp
   markers_test.cpp

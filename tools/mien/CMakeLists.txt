@@ -7,7 +7,7 @@ target_link_libraries(mien PRIVATE mien_lsp mien_format mien_compiler mien_inter
 target_compile_options(mien PRIVATE ${MIEN_WARNINGS})
 target_compile_definitions(mien PRIVATE MIEN_VERSION="${PROJECT_VERSION}")  # --version, SARIF's tool version
 if(MIEN_BUILD_RUNTIME)
-  target_sources(mien PRIVATE fit_command.cpp validate_command.cpp render_command.cpp
+  target_sources(mien PRIVATE fit_command.cpp validate_command.cpp truth_options.cpp render_command.cpp
     preview_command.cpp preview_support.cpp preview_server.cpp)
   target_link_libraries(mien PRIVATE mien_runtime mien_gltf mien_preview)
   # Where `mien preview` finds three.js and playwright-core in a build tree that was not

@@ -9,6 +9,7 @@
 
 #include "mien/base/render.h"
 #include "mien/compiler/compile.h"
+#include "mien/preview/inspect.h"
 #include "mien/runtime/mesh_io.h"
 #include "mien/timeline/timeline_json.h"
 #ifdef MIEN_HAVE_ESPEAK
@@ -18,6 +19,7 @@
 #include "command.h"
 #include "preview_server.h"
 #include "preview_support.h"
+#include "truth_options.h"
 
 namespace mien::cli {
 namespace {
@@ -31,7 +33,7 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 class PreviewCommand : public Command {
  public:
   void Setup(CLI::App& app) override {
-    app.add_option("input", input_, "The script (.mien) or a timeline (.json from mien compile)")->required();
+    app.add_option("input", input_, "The script (.mien) or a timeline (.json from mien compile); none with --inspect");
     app.add_option("-o,--output", output_,
                    "The page (.html); with --still or --contact-sheet the PNG; with --stills a folder");
     app.add_option("--title", title_, "The page's heading (default: the script's file name)");
@@ -49,10 +51,16 @@ class PreviewCommand : public Command {
                                "Serve the page on 127.0.0.1 and rebuild it when the script, its modules or timing "
                                "files change");
     app.add_option("--port", port_, "Port of --serve")->check(CLI::Range(1, 65535))->capture_default_str();
+    auto* inspect = app.add_flag("--inspect", inspect_,
+                                 "A page of the face's model instead of a script: per unit the density phi, the "
+                                 "direction field Psi and the displacement; with true shapes (--target, --ict-dir) "
+                                 "the error map and mien validate's figures");
+    inspect->excludes(still, stills, sheet, serve);
     still->excludes(stills, sheet, serve);
     stills->excludes(sheet, serve);
     sheet->excludes(serve);
     preview_.Register(app);
+    truth_.Register(app);
     speech_.Register(app);
     common_.Register(app);
   }
@@ -61,6 +69,10 @@ class PreviewCommand : public Command {
     SourceManager sources;
     Diagnostics diagnostics(sources);
     if (serve_) return Serve();
+    if (inspect_) return Inspect(sources, diagnostics);
+    if (input_.empty()) return Usage(diagnostics, common_, "mien preview", "give the script or timeline to preview");
+    if (truth_.given())
+      return Usage(diagnostics, common_, "--target", "true shapes are shown by --inspect, which previews no script");
     if (output_.empty())
       return Usage(diagnostics, common_, "mien preview", "give -o (the page, the PNG, or the folder of --stills)");
     Built built;
@@ -241,9 +253,77 @@ class PreviewCommand : public Command {
     return true;
   }
 
+  // --inspect: the page of the face's model (docs/preview-bundle.md, "inspect"), with the true
+  // shapes scored as `mien validate` scores them when given.
+  int Inspect(SourceManager& sources, Diagnostics& diagnostics) {
+    if (!input_.empty())
+      return Usage(diagnostics, common_, "--inspect", "--inspect shows the model of --model/--mesh; give no script");
+    if (output_.empty()) return Usage(diagnostics, common_, "mien preview", "give -o (the page)");
+    if (truth_.given()) {
+      if (int code = truth_.Parse("--inspect", diagnostics, common_); code != kExitOk) return code;
+    }
+    std::vector<std::string> inputs = truth_.given() ? truth_.InputPaths() : std::vector<std::string>{};
+    for (const std::string& extra : {preview_.model, preview_.mesh})
+      if (!extra.empty()) inputs.push_back(extra);
+    if (!CheckOutputs({{"-o", output_}, {"--bundle", bundle_path_}}, inputs, diagnostics))
+      return Fail(diagnostics, common_);
+    // No script: a one-second timeline with one silent track carries the face; the page hides
+    // its transport in inspect mode.
+    Timeline timeline;
+    timeline.fps = 30;
+    timeline.duration = 1;
+    timeline.source = preview_.model.empty() ? "built-in face" : preview_.model;
+    timeline.tracks.emplace_back();
+    timeline.tracks.back().speaker = "inspect";
+    int code = kExitOk;
+    size_t unit_count = 0, truth_count = 0;
+    Eigen::Index vertex_count = 0;
+    auto inspect = [&](const runtime::Face& face, std::string& json) {
+      unit_count = face.model.units_list.size();
+      vertex_count = face.mesh.vertices.rows();
+      preview::InspectInput input;
+      input.face = &face;
+      if (truth_.given()) {
+        std::vector<ScoredUnit> scored;
+        code = truth_.Score(face.model, face.name, sources, diagnostics, common_, scored, input.scored_text,
+                            input.options);
+        if (code != kExitOk) return false;
+        for (const ScoredUnit& unit : scored) {
+          preview::InspectTruth truth;
+          truth.unit = unit.unit;
+          truth.vertices = unit.vertices;
+          truth.row = unit.row;
+          if (!unit.vertices.empty()) truth.errors = runtime::VertexErrors(*unit.unit, unit.points, unit.truth);
+          input.truths.push_back(std::move(truth));
+        }
+        truth_count = input.truths.size();
+      }
+      return preview::MakeInspect(input, output_, json, diagnostics);
+    };
+    std::string page, bundle;
+    const std::string title = !title_.empty() ? title_ : "inspect: " + timeline.source;
+    if (!MakePreviewPage(timeline, preview_, PreviewScript{}, "", "", title, output_, page,
+                         bundle_path_.empty() ? nullptr : &bundle, sources, diagnostics, inspect))
+      return code != kExitOk ? code : Fail(diagnostics, common_);
+    std::string error;
+    if (!bundle_path_.empty() && !WriteFileAtomically(bundle_path_, bundle, error)) {
+      diagnostics.EmitForPath(DiagKind::OutputNotWritable, bundle_path_, error);
+      return Fail(diagnostics, common_);
+    }
+    if (!WriteFileAtomically(output_, page, error)) {
+      diagnostics.EmitForPath(DiagKind::OutputNotWritable, output_, error);
+      return Fail(diagnostics, common_);
+    }
+    fmt::print("inspect page: {} ({:.1f} MB; {} unit{} on {} vertices, {} true shape{})\n", output_, page.size() / 1e6,
+               unit_count, unit_count == 1 ? "" : "s", vertex_count, truth_count, truth_count == 1 ? "" : "s");
+    PrintDiagnostics(diagnostics, common_);
+    return kExitOk;
+  }
+
   CommonOptions common_;
   SpeechOptions speech_;
   PreviewOptions preview_;
+  TruthOptions truth_;
   // --serve: the page of the script's folder on 127.0.0.1, rebuilt when a file the compile read
   // changes (the folder's other files are served too, nothing outside it).
   int Serve() {
@@ -279,7 +359,7 @@ class PreviewCommand : public Command {
 
   std::string input_, output_, title_, bundle_path_, timing_, project_, wav_path_, still_, stills_;
   double fps_ = 0;
-  bool no_wav_ = false, sheet_ = false, serve_ = false;
+  bool no_wav_ = false, sheet_ = false, serve_ = false, inspect_ = false;
   int port_ = 8737;
 };
 

@@ -203,7 +203,7 @@ PreviewScript ScriptSources(const SourceManager& sources, const Timeline& timeli
 bool MakePreviewPage(const Timeline& timeline, const PreviewOptions& options, const PreviewScript& script,
                      const std::string& diagnostics_json, const std::string& wav, const std::string& title,
                      const std::string& output_name, std::string& page, std::string* bundle_out, SourceManager& sources,
-                     Diagnostics& diagnostics) {
+                     Diagnostics& diagnostics, const InspectMaker& inspect) {
   // three.js first: without it there is no page, and finding it is cheap.
   preview::ThreeFiles three;
   std::string error;
@@ -229,6 +229,7 @@ bool MakePreviewPage(const Timeline& timeline, const PreviewOptions& options, co
   input.sources = script.sources;
   input.diagnostics_json = diagnostics_json;
   input.wav = wav;
+  if (inspect && !inspect(*face, input.inspect_json)) return false;
   std::string bundle;
   preview::BundleSummary summary;
   if (!preview::MakeBundle(input, output_name, bundle, summary, diagnostics)) return false;

@@ -2,6 +2,7 @@
 // page of a timeline (mien/preview), and stills through the same page in headless Chromium.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,10 +46,13 @@ PreviewScript ScriptSources(const SourceManager& sources, const Timeline& timeli
 // The page of `timeline` on the face of `options` (its bundle JSON into `bundle` when not null):
 // false with diagnostics (E0712 three.js missing, E0713 a part cannot be inlined, E0705 too large).
 // `output_name` names the output in diagnostics; the face's files are added to `sources`.
+// `inspect`, when given, is called with the loaded face and fills the bundle's inspect member
+// (mien/preview/inspect.h; false with diagnostics stops the page).
+using InspectMaker = std::function<bool(const runtime::Face& face, std::string& inspect_json)>;
 bool MakePreviewPage(const Timeline& timeline, const PreviewOptions& options, const PreviewScript& script,
                      const std::string& diagnostics_json, const std::string& wav, const std::string& title,
                      const std::string& output_name, std::string& page, std::string* bundle, SourceManager& sources,
-                     Diagnostics& diagnostics);
+                     Diagnostics& diagnostics, const InspectMaker& inspect = nullptr);
 
 // One render of `page` (HTML text) at URL hash `hash` to the PNG `output` (written atomically),
 // through node + tools/preview/render_still.mjs + Chromium. E0714 when node, Chromium, the script

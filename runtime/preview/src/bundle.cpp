@@ -161,7 +161,8 @@ bool MakeBundle(const BundleInput& input, const std::string& output_name, std::s
                        Encoded(double(input.triangle_parts.size())) +
                        Encoded(4.0 * double(frames) * double(morph_units.size())) * double(timeline.tracks.size()) +
                        Encoded(4.0 * double(frames)) * double(channels) + Encoded(double(input.wav.size())) +
-                       double(input.script_text.size()) * 2 + double(input.diagnostics_json.size()) * 2;
+                       double(input.script_text.size()) * 2 + double(input.diagnostics_json.size()) * 2 +
+                       double(input.inspect_json.size());
   const double worst = fixed + Encoded(12.0 * double(vertex_count)) * double(morph_units.size());
   auto too_large = [&](double bytes) {
     diagnostics.EmitForPath(DiagKind::OutputTooLarge, output_name,
@@ -287,6 +288,14 @@ bool MakeBundle(const BundleInput& input, const std::string& output_name, std::s
   // Invalid UTF-8 in a word or the script is replaced rather than thrown on: the compiler has
   // already refused such a script, and a timeline's strings are checked when read.
   out = bundle.dump(-1, ' ', false, json::error_handler_t::replace);
+  // The inspect object is already JSON (tens of MB for a large model): spliced in as the last
+  // member rather than parsed again.
+  if (!input.inspect_json.empty()) {
+    out.pop_back();  // The bundle object's closing '}'.
+    out += ",\"inspect\":";
+    out += input.inspect_json;
+    out += '}';
+  }
   summary.frames = frames;
   summary.morphs = int(morph_units.size());
   summary.bytes = out.size();

@@ -31,6 +31,10 @@ struct ValidationRow {
   double max_ratio = 0;      // max_error / max_movement.
 };
 
+// |modelled - true| displacement at tau = 1 of each row of `points` (#P by 3 neutral positions)
+// against `truth` (#P by 3): #P values, the per-vertex error that ValidateUnit scores.
+Eigen::VectorXd VertexErrors(const AuUnit& unit, const Positions& points, const Positions& truth);
+
 // Scores `unit` at tau = 1 on `points` (#P by 3 neutral positions, already restricted to the
 // vertex range or mask) against `truth` (#P by 3 true displacements).
 ValidationRow ValidateUnit(const AuUnit& unit, const Positions& points, const Positions& truth,

@@ -41,6 +41,7 @@ struct BundleInput {
   std::vector<TrackSources> sources;  // Per timeline track, or empty.
   std::string diagnostics_json;       // RenderJson's array of the compile's diagnostics, or empty.
   std::string wav;                    // The speech as a WAV file, or empty for none.
+  std::string inspect_json;           // MakeInspect's object (mien/preview/inspect.h), or empty.
 };
 
 // What MakeBundle produced, for the command's summary line.
