@@ -194,16 +194,28 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
     evaluate: async () => {
       const m = window.mien, a = document.getElementById('mien-audio');
       const wait = (ms) => new Promise((r) => setTimeout(r, ms));
-      const frames = () => new Promise((r) => { let n = 0; const t0 = performance.now(); const f = () => (performance.now() - t0 < 500 ? (n++, requestAnimationFrame(f)) : r(n / 0.5)); requestAnimationFrame(f); });
+      // Page time and frame time read together in animation frames (after the page's own frame
+      // callback, which was requested first, has set m.t): read between frames, m.t would be up
+      // to a frame stale, which at the 2 frames/s of a loaded machine is most of the window.
+      // Samples stop before the 2 s timeline ends (1 s of playing at 2x).
+      const sample = () => new Promise((r) => {
+        const s = [];
+        const f = (ts) => {
+          if (m.t < m.b.duration - 0.05) s.push([ts, m.t]);
+          if (ts - (s.length ? s[0][0] : ts) < 500 && m.t < m.b.duration - 0.05) requestAnimationFrame(f); else r(s);
+        };
+        requestAnimationFrame(f);
+      });
       const out = {};
       const speed = document.getElementById('speed');
       speed.value = '2'; speed.dispatchEvent(new Event('change'));
       document.getElementById('play').click();
-      await wait(300);
-      const [ta, pa] = [m.t, performance.now()];
-      out.fps = await frames();
-      const [tb, pb] = [m.t, performance.now()];
-      out.rate = (tb - ta) / ((pb - pa) / 1000);
+      await wait(100);
+      const s = await sample();
+      const [first, last] = [s[0], s[s.length - 1]];
+      out.samples = s.length;
+      out.fps = s.length > 1 ? (s.length - 1) / ((last[0] - first[0]) / 1000) : 0;
+      out.rate = s.length > 1 ? (last[1] - first[1]) / ((last[0] - first[0]) / 1000) : NaN;
       out.lag = Math.abs(a.currentTime - m.t);
       out.audioRate = a.playbackRate;
       m.pause();
@@ -215,9 +227,10 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       return out;
     },
   });
-  const { fps, rate, lag, audioRate, looped } = log.evaluated;
+  const { samples, fps, rate, lag, audioRate, looped } = log.evaluated;
   console.log(`playing at 2x: ${fps.toFixed(1)} frames/s, page time advances ${rate.toFixed(2)} s/s, audio ahead of the face by ${(1000 * lag).toFixed(0)} ms`);
   assert.equal(audioRate, 2);
+  assert.ok(samples >= 2, `only ${samples} animation frame(s) while 1 s of timeline played at 2x`);
   // The face takes its time from the audio once per frame, so it trails the audio by up to one
   // frame of the software renderer (6 frames/s measured at 512x512 under SwiftShader on 2 cores);
   // the rate, from two readings, cancels that lag out.
