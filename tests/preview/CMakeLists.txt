@@ -33,16 +33,15 @@ if(MIEN_BUILD_RUNTIME)
   set_tests_properties(preview_serve PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 if(MIEN_BUILD_RUNTIME)
-  # `mien preview`'s page of a script on the default head in headless Chromium.
-  add_test(NAME preview_mien_page
-    COMMAND sh ${_run} ${MIEN_PREVIEW_NODE_DIR} --browser ${CMAKE_CURRENT_SOURCE_DIR}/mien_preview.test.mjs)
-  set_tests_properties(preview_mien_page PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node
-    TIMEOUT 900 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
-endif()
-if(MIEN_BUILD_RUNTIME)
-  # `mien preview --inspect`: a model's units on a synthetic head against true shapes, in Chromium.
-  add_test(NAME preview_inspect_page
-    COMMAND sh ${_run} ${MIEN_PREVIEW_NODE_DIR} --browser ${CMAKE_CURRENT_SOURCE_DIR}/mien_inspect.test.mjs)
-  set_tests_properties(preview_inspect_page PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node
-    TIMEOUT 900 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
+  # Pages `mien` makes, in headless Chromium: a script on the default head (preview_mien_page), and
+  # `--inspect`, a model's units on a synthetic head against true shapes (preview_inspect_page).
+  foreach(_case mien_page:mien_preview inspect_page:mien_inspect)
+    string(REPLACE ":" ";" _case "${_case}")
+    list(GET _case 0 _name)
+    list(GET _case 1 _script)
+    add_test(NAME preview_${_name}
+      COMMAND sh ${_run} ${MIEN_PREVIEW_NODE_DIR} --browser ${CMAKE_CURRENT_SOURCE_DIR}/${_script}.test.mjs)
+    set_tests_properties(preview_${_name} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node
+      TIMEOUT 900 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
+  endforeach()
 endif()

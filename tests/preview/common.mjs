@@ -4,7 +4,7 @@ import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { assembleFromFiles } from '../../tools/preview/assemble.mjs';
-import { CHROMIUM } from '../../tools/preview/render_still.mjs';
+import { CHROMIUM, renderStill } from '../../tools/preview/render_still.mjs';
 import { decodePng } from './png.mjs';
 import { makeBundle } from './make_bundle.mjs';
 
@@ -48,3 +48,15 @@ export function diffStats(a, b, [x0, y0, x1, y1] = [0, 0, a.width, a.height], th
   }
   return { mean: sum / n, max, overFraction: over / n, pixels: n };
 }
+
+// The tests of pages the mien binary makes (MIEN_BIN): renderStill with a 30 s budget per still,
+// each stall it retried after reported, and the test options that skip without a browser or mien.
+export const MIEN_BIN = process.env.MIEN_BIN || '';
+export function renderMienStill(o) {
+  return renderStill({ timeoutMs: 30000, ...o }).then((log) => {
+    for (const st of log.stalls) console.log(`retried after a stall: ${st}`);
+    return log;
+  });
+}
+const mienMissing = browserMissing() || (MIEN_BIN ? null : 'MIEN_BIN does not name the mien binary');
+export const mienTestOptions = mienMissing ? { skip: mienMissing } : { timeout: 400000 };

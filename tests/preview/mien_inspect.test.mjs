@@ -9,16 +9,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { renderStill as renderStillDefault } from '../../tools/preview/render_still.mjs';
-import { browserMissing, THREE_DIR, image, diffStats } from './common.mjs';
-
-const MIEN = process.env.MIEN_BIN || '';
-const renderStill = (o) => renderStillDefault({ timeoutMs: 30000, ...o }).then((log) => {
-  for (const st of log.stalls) console.log(`retried after a stall: ${st}`);
-  return log;
-});
-const missing = browserMissing() || (MIEN ? null : 'MIEN_BIN does not name the mien binary');
-const opts = missing ? { skip: missing } : { timeout: 400000 };
+import { THREE_DIR, image, diffStats, MIEN_BIN as MIEN, renderMienStill as renderStill, mienTestOptions as opts } from './common.mjs';
 
 // The head: an ellipsoid in cm (7 wide, 9 high, 8 deep half-axes) looking down +z, 48 rings of
 // 72 vertices plus the two poles (3,386 vertices).
@@ -64,7 +55,7 @@ let dir, page, bundle, validation, mesh;
 const stillHash = (extra) => `still=1&t=0&camera=front&size=400x400&${extra}`;
 
 before(() => {
-  if (missing) return;
+  if (opts.skip) return;
   dir = mkdtempSync(join(tmpdir(), 'mien-inspect-page-'));
   mesh = headMesh();
   writeFileSync(join(dir, 'neutral.obj'), obj(mesh));

@@ -10,16 +10,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { renderStill as renderStillDefault } from '../../tools/preview/render_still.mjs';
-import { browserMissing, THREE_DIR, image, diffStats } from './common.mjs';
-
-const MIEN = process.env.MIEN_BIN || '';
-const renderStill = (o) => renderStillDefault({ timeoutMs: 30000, ...o }).then((log) => {
-  for (const st of log.stalls) console.log(`retried after a stall: ${st}`);
-  return log;
-});
-const missing = browserMissing() || (MIEN ? null : 'MIEN_BIN does not name the mien binary');
-const opts = missing ? { skip: missing } : { timeout: 400000 };
+import { THREE_DIR, image, diffStats, MIEN_BIN as MIEN, renderMienStill as renderStill, mienTestOptions as opts } from './common.mjs';
 const SCRIPT = 'Hello there, [smile] my good friend.\n';
 let dir, page, bundle, speech;
 
@@ -27,7 +18,7 @@ let dir, page, bundle, speech;
 const stillHash = (t) => `still=1&t=${t.toFixed(6)}&camera=front`;
 
 before(() => {
-  if (missing) return;
+  if (opts.skip) return;
   dir = mkdtempSync(join(tmpdir(), 'mien-preview-page-'));
   execFileSync('sh', ['-c', `printf '%s' "$1" > "$2"`, 'sh', SCRIPT, join(dir, 'hi.mien')]);
   // espeak-ng's speech when this build has it (the page then carries the WAV), else the text model.

@@ -3,10 +3,13 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "grid_fixture.h"
 #include "mien/runtime/forms.h"
 
 namespace mien::runtime {
 namespace {
+
+using testing::Grid;
 
 AuModel TwoUnits() {
   AuModel model;
@@ -17,13 +20,7 @@ AuModel TwoUnits() {
   up.phi.eta = 0.5;
   up.phi.m << 0, 1, 0;
   up.phi.B = Eigen::Matrix3d::Identity();
-  AuUnit jaw;
-  jaw.au = 26;
-  jaw.form = AuForm::Rotation;
-  jaw.rotation.pivot << 0, 0, -2;
-  jaw.rotation.max_angle_rad = 0.3;
-  jaw.rotation.zero_at = 0;
-  jaw.rotation.full_at = 1;
+  AuUnit jaw = testing::GridJaw();
   AuUnit side;
   side.au = 12;
   side.side = Side::Right;
@@ -33,15 +30,6 @@ AuModel TwoUnits() {
   side.phi.B = 4 * Eigen::Matrix3d::Identity();
   model.units_list = {up, jaw, side};
   return model;
-}
-
-// n x n vertices on [-2, 2]^2, rising in z along x.
-Positions Grid(int n = 21) {
-  Positions p(n * n, 3);
-  const double step = 4.0 / (n - 1);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) p.row(n * i + j) << -2 + step * i, -2 + step * j, 0.5 * step * i;
-  return p;
 }
 
 TEST(Deform, MatchesTheNaiveEvaluation) {

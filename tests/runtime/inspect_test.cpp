@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "grid_fixture.h"
 #include "mien/runtime/deform.h"
 #include "mien/runtime/forms.h"
 #include "mien/runtime/validate.h"
@@ -12,14 +13,7 @@
 namespace mien::runtime {
 namespace {
 
-// 21 x 21 vertices on [-2, 2]^2, rising in z along x (as deform_test.cpp's grid).
-Positions Grid(int n = 21) {
-  Positions p(n * n, 3);
-  const double step = 4.0 / (n - 1);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) p.row(n * i + j) << -2 + step * i, -2 + step * j, 0.5 * step * i;
-  return p;
-}
+using testing::Grid;
 
 // A linear unit whose direction turns across the grid (A is not zero) and whose density is an
 // anisotropic Gaussian off the grid's centre, so that neither map is constant.
@@ -32,17 +26,6 @@ AuUnit Linear() {
   unit.phi.eta = 0.6;
   unit.phi.m << 0.5, -0.3, 0.2;
   unit.phi.B << 2.0, 0.3, 0.0, 0.3, 1.0, 0.1, 0.0, 0.1, 1.5;
-  return unit;
-}
-
-AuUnit Jaw() {
-  AuUnit unit;
-  unit.au = 26;
-  unit.form = AuForm::Rotation;
-  unit.rotation.pivot << 0, 0, -2;
-  unit.rotation.max_angle_rad = 0.3;
-  unit.rotation.zero_at = 0;
-  unit.rotation.full_at = 1;
   return unit;
 }
 
@@ -69,7 +52,7 @@ TEST(Inspect, LinearDensityAndDirectionAreTheFormsOwn) {
 // the field's maximum (0.6 here) bound the difference.
 TEST(Inspect, PhiTimesPsiTimesTauIsTheDeformersDisplacement) {
   AuModel model;
-  model.units_list = {Linear(), Jaw()};
+  model.units_list = {Linear(), testing::GridJaw()};
   const Positions grid = Grid();
   Deformer deformer(model, grid);
   const int k = deformer.IndexOf(12, Side::Left);
@@ -98,7 +81,7 @@ TEST(Inspect, PhiTimesPsiTimesTauIsTheDeformersDisplacement) {
 // A turning unit has no density: the maps are the length and direction of its displacement at
 // tau = 1, so their product is that displacement, and a vertex that does not move has no arrow.
 TEST(Inspect, TurningUnitsMapTheirDisplacementAtFullIntensity) {
-  const AuUnit jaw = Jaw();
+  const AuUnit jaw = testing::GridJaw();
   const Positions grid = Grid();
   const Positions field = UnitField(jaw, grid, 1.0);
   const Eigen::VectorXd phi = DensityMap(jaw, grid);
