@@ -14,8 +14,15 @@ add_custom_command(
   COMMAND ${MIEN_ANTLR4} -Werror -Dlanguage=Cpp -no-listener -no-visitor -package mien::grammar
           -o ${MIEN_GRAMMAR_OUT} -Xexact-output-dir
           ${CMAKE_CURRENT_SOURCE_DIR}/MienLexer.g4 ${CMAKE_CURRENT_SOURCE_DIR}/MienParser.g4
+  # The ATNs are deserialised on first construction, not in static initialisers that every
+  # process would pay for (antlr_lazy_init.cmake; it fails the build if the template changes).
+  COMMAND ${CMAKE_COMMAND} -DFILE=${MIEN_GRAMMAR_OUT}/MienLexer.cpp -DCLASS=MienLexer
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/antlr_lazy_init.cmake
+  COMMAND ${CMAKE_COMMAND} -DFILE=${MIEN_GRAMMAR_OUT}/MienParser.cpp -DCLASS=MienParser
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/antlr_lazy_init.cmake
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/MienLexer.g4 ${CMAKE_CURRENT_SOURCE_DIR}/MienParser.g4
-  COMMENT "Generating the Mien lexer and parser with ANTLR4"
+          ${CMAKE_CURRENT_SOURCE_DIR}/antlr_lazy_init.cmake
+  COMMENT "Generating the Mien lexer and parser with ANTLR4 (ATNs deserialised on first use)"
   VERBATIM)
 
 add_library(mien_grammar STATIC ${MIEN_GRAMMAR_SOURCES})

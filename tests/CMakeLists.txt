@@ -20,7 +20,8 @@ add_executable(compiler_tests
   compiler/rules_test.cpp
   compiler/scenes_test.cpp
   compiler/speech_test.cpp
-  dictionary/dictionary_test.cpp)
+  dictionary/dictionary_test.cpp
+  dictionary/stdlib_image_test.cpp)
 target_link_libraries(compiler_tests PRIVATE mien_test_support GTest::gtest_main)
 gtest_discover_tests(compiler_tests DISCOVERY_TIMEOUT 60)
 

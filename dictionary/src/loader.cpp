@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -13,6 +14,8 @@
 #include "mien/syntax/parse.h"
 #include "mien/dictionary/definitions.h"
 #include "mien/dictionary/json_io.h"
+#include "mien/dictionary/stdlib_image.h"
+#include "loader_internal.h"
 
 #ifndef MIEN_SOURCE_STDLIB_DIR
 #define MIEN_SOURCE_STDLIB_DIR ""
@@ -112,7 +115,16 @@ class Loader {
       return;
     }
     result_.files_read.push_back(path);
+    const uint64_t hash = image_ || record_ ? ContentHash(text) : 0;
+    const ImageModule* cached = ImageFor(path, hash);
     FileId file = sources_.Add(path, std::move(text));
+    if (cached) {
+      Replay(*cached, path, name, file);
+      return;
+    }
+    // From here on the dictionary holds something the image did not check: what later modules
+    // add is checked against it by parsing them.
+    pure_ = false;
     if (fs::path(path).extension() == ".json") {
       ImportDictionaryJson(file, diagnostics_, result_.dictionary);
       loaded_.push_back(path);
@@ -120,18 +132,31 @@ class Loader {
     }
     Script module = Parse(file, diagnostics_);
     stack_.push_back(path);
-    std::string module_name = name;
+    std::string module_name = name, declared;
     for (const Directive& d : module.directives) {
-      if (d.name == "module" && !d.args.empty()) module_name = d.args[0].text;
+      if (d.name == "module" && !d.args.empty()) module_name = declared = d.args[0].text;
     }
     LoadImports(module, fs::path(path).parent_path().string());
     stack_.pop_back();
+    size_t first_entry = result_.dictionary.entries().size();
     AddDefinitions(module, module_name, result_.dictionary, diagnostics_);
     result_.dictionary.modules().push_back(module_name);
     CheckModuleOnly(module);
     loaded_.push_back(path);
+    if (record_) Record(module, path, declared, file, hash, first_entry);
     modules_.push_back(std::move(module));
   }
+
+  // Uses `image` for the stdlib files whose content it matches (stdlib_image.h).
+  void UseImage(const StdlibImage* image) {
+    image_ = image;
+    if (!image_) return;
+    for (const ImageModule& m : image_->modules) by_image_path_[StdlibPath(m.path)] = &m;
+  }
+  // Records every file LoadFile parses into `image` (RecordStdlibLoad).
+  void RecordInto(StdlibImage* image) { record_ = image; }
+  // Whether a stdlib file read did not match the image (or is missing from it).
+  bool image_stale() const { return image_stale_; }
 
   // Follows each @import of `script` (written in `dir`).
   void LoadImports(const Script& script, const std::string& dir) {
@@ -244,6 +269,109 @@ class Loader {
   }
 
  private:
+  std::string StdlibPath(const std::string& relative) const {
+    return (fs::path(search_.stdlib_dir) / relative).lexically_normal().string();
+  }
+  bool InStdlib(const std::string& path) const {
+    if (search_.stdlib_dir.empty()) return false;
+    fs::path rel = fs::path(path).lexically_relative(fs::path(search_.stdlib_dir).lexically_normal());
+    return !rel.empty() && *rel.begin() != "..";
+  }
+
+  // The image's record of `path` when the dictionary so far holds only what the image checked
+  // and `hash` is the ContentHash of the content it was made from; notes a stale image.
+  const ImageModule* ImageFor(const std::string& path, uint64_t hash) {
+    if (!image_) return nullptr;
+    auto it = by_image_path_.find(path);
+    if (it == by_image_path_.end()) {
+      if (InStdlib(path)) image_stale_ = true;
+      return nullptr;
+    }
+    if (it->second->content_hash != hash) {
+      image_stale_ = true;
+      return nullptr;
+    }
+    return image_->clean && pure_ ? it->second : nullptr;
+  }
+
+  // Adds what the image recorded for one module, as LoadFile's parse path would: the source is
+  // registered, its imports followed through LoadImports, its entries added with their ranges
+  // in `file`. A clean image's modules reported nothing, and a dictionary made of them only
+  // raises no redefinition or shadowing, so nothing is emitted that the parse path would emit.
+  void Replay(const ImageModule& m, const std::string& path, const std::string& name, FileId file) {
+    auto in_file = [file](SourceRange& r) {
+      if (r.file != kNoFile) r.file = file;
+    };
+    Script imports;
+    if (!m.imports.empty()) {
+      Directive d;
+      d.name = "import";
+      d.args = m.imports;
+      for (ValueToken& t : d.args) in_file(t.range);
+      imports.directives.push_back(std::move(d));
+    }
+    stack_.push_back(path);
+    LoadImports(imports, fs::path(path).parent_path().string());
+    stack_.pop_back();
+    const std::string module_name = m.module_name.empty() ? name : m.module_name;
+    for (AuInfo a : m.aus) {
+      a.module = module_name;
+      in_file(a.range);
+      result_.dictionary.AddAu(std::move(a));
+    }
+    for (Expression e : m.entries) {
+      e.module = module_name;
+      in_file(e.range);
+      for (AuSpec& s : e.aus) in_file(s.range);
+      for (auto& relation : e.relation_ranges) in_file(relation.second);
+      result_.dictionary.Add(std::move(e));
+    }
+    result_.dictionary.modules().push_back(module_name);
+    loaded_.push_back(path);
+  }
+
+  // One parsed module into the image being recorded; a range outside its own file or an
+  // entry that replaced another makes the image unclean.
+  void Record(const Script& module, const std::string& path, const std::string& declared, FileId file, uint64_t hash,
+              size_t first_entry) {
+    ImageModule m;
+    m.path = fs::path(path).lexically_relative(fs::path(search_.stdlib_dir).lexically_normal()).generic_string();
+    m.content_hash = hash;
+    m.module_name = declared;
+    bool ok = InStdlib(path);
+    auto own = [&](SourceRange& r) {
+      if (r.file != kNoFile && r.file != file) ok = false;
+      if (r.file != kNoFile) r.file = 0;
+    };
+    for (const Directive& d : module.directives) {
+      if (d.name != "import") continue;
+      for (ValueToken t : d.args) {
+        own(t.range);
+        m.imports.push_back(std::move(t));
+      }
+    }
+    size_t defined = 0;
+    for (const Directive& d : module.directives) defined += d.name == "expression";
+    const std::vector<Expression>& entries = result_.dictionary.entries();
+    if (entries.size() - first_entry != defined) ok = false;
+    for (size_t i = first_entry; i < entries.size(); ++i) {
+      Expression e = entries[i];
+      if (e.is_override) ok = false;
+      own(e.range);
+      for (AuSpec& s : e.aus) own(s.range);
+      for (auto& relation : e.relation_ranges) own(relation.second);
+      m.entries.push_back(std::move(e));
+    }
+    for (const auto& [au, info] : result_.dictionary.aus()) {
+      if (info.range.file != file) continue;
+      AuInfo a = info;
+      own(a.range);
+      m.aus.push_back(std::move(a));
+    }
+    if (!ok) record_->clean = false;
+    record_->modules.push_back(std::move(m));
+  }
+
   SourceManager& sources_;
   Diagnostics& diagnostics_;
   const ModuleSearchPath& search_;
@@ -252,6 +380,35 @@ class Loader {
   std::vector<std::string> loaded_, stack_;
   std::vector<Script> modules_;
   bool facs_loaded_ = false;
+  const StdlibImage* image_ = nullptr;
+  std::map<std::string, const ImageModule*> by_image_path_;  // By the path ResolveModule gives.
+  bool pure_ = true;                                         // Everything loaded so far came from the image.
+  bool image_stale_ = false;
+  StdlibImage* record_ = nullptr;
+};
+
+// The image of `search`, read once per load; Refresh rewrites it when it was missing, stale or
+// unreadable. A cache: any failure only means parsing the stdlib as without one.
+class ImageUse {
+ public:
+  explicit ImageUse(const ModuleSearchPath& search) : search_(search) {
+    if (search_.stdlib_image.empty()) return;
+    std::string bytes;
+    if (ReadFileLimited(search_.stdlib_image, bytes, kMaxImageBytes) != ReadError::None) return;
+    image_ = ParseStdlibImage(bytes);
+  }
+  const StdlibImage* image() const { return image_ ? &*image_ : nullptr; }
+  void Refresh(bool stale) {
+    if (search_.stdlib_image.empty() || (image_ && !stale)) return;
+    std::string error;
+    WriteStdlibImage(search_.stdlib_dir, search_.stdlib_image, error);  // Best effort.
+  }
+
+ private:
+  // The stdlib image is about 0.2 MB; an image beyond this is not one this code wrote.
+  static constexpr size_t kMaxImageBytes = 64u << 20;
+  const ModuleSearchPath& search_;
+  std::optional<StdlibImage> image_;
 };
 
 bool ImportsAnything(const Script& script) {
@@ -264,7 +421,9 @@ bool ImportsAnything(const Script& script) {
 LoadResult LoadDictionaryFor(const Script& root, const std::string& root_path, SourceManager& sources,
                              Diagnostics& diagnostics, const ModuleSearchPath& search) {
   LoadResult result;
+  ImageUse image(search);
   Loader loader(sources, diagnostics, search, ScriptPathPolicy(search, root_path), result);
+  loader.UseImage(image.image());
   loader.LoadFacs();
   std::string dir = fs::path(root_path).parent_path().string();
   if (dir.empty()) dir = ".";
@@ -278,6 +437,7 @@ LoadResult LoadDictionaryFor(const Script& root, const std::string& root_path, S
     else loader.LoadFile(path, "stdlib", SourceRange{});
   }
   AddDefinitions(root, "<script>", result.dictionary, diagnostics);
+  image.Refresh(loader.image_stale());
   return result;
 }
 
@@ -288,7 +448,9 @@ LoadResult LoadModules(const std::vector<std::string>& names, SourceManager& sou
   // as a script's imports are, to their folders, the stdlib and the -I and --allow-path folders.
   PathPolicy policy = ScriptPathPolicy(search, "./module");
   for (const std::string& name : names) policy.AllowFolder(fs::path(name).parent_path().string());
+  ImageUse image(search);
   Loader loader(sources, diagnostics, search, std::move(policy), result);
+  loader.UseImage(image.image());
   loader.LoadFacs();
   for (const std::string& name : names) {
     bool is_path = name.find('/') != std::string::npos ||
@@ -301,7 +463,23 @@ LoadResult LoadModules(const std::vector<std::string>& names, SourceManager& sou
     }
     loader.LoadFile(path, name, SourceRange{});
   }
+  image.Refresh(loader.image_stale());
   return result;
+}
+
+void RecordStdlibLoad(const ModuleSearchPath& search, SourceManager& sources, Diagnostics& diagnostics,
+                      StdlibImage& image) {
+  LoadResult result;
+  image.clean = true;
+  Loader loader(sources, diagnostics, search, ScriptPathPolicy(search, "./module"), result);
+  loader.RecordInto(&image);
+  loader.LoadFacs();
+  std::string path = loader.Resolve("stdlib", false, ".");
+  if (!path.empty()) loader.LoadFile(path, "stdlib", SourceRange{});
+  if (path.empty() || !diagnostics.all().empty()) image.clean = false;
+  if (!image.clean) {
+    for (ImageModule& m : image.modules) m = ImageModule{m.path, m.content_hash, {}, {}, {}, {}};
+  }
 }
 
 }  // namespace mien

@@ -9,7 +9,7 @@
 #    `fuzz_replay` runs every target over its seeds (tests/fuzz/seeds/<target>/) and every
 #    input a fuzzer ever crashed on (tests/fuzz/regressions/<target>/), so findings stay fixed.
 #    A new finding's input goes straight to regressions/ with its fix (docs/robustness.md).
-set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json lsp)
+set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json lsp stdlib_image)
 # The runtime's loaders (built with -DMIEN_BUILD_RUNTIME=ON).
 set(MIEN_FUZZ_RUNTIME_TARGETS obj makehuman_target markers pc2 model)
 

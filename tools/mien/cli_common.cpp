@@ -17,6 +17,7 @@
 #include "mien/base/render.h"
 #include "mien/base/sarif.h"
 #include "mien/base/file_io.h"
+#include "mien/dictionary/stdlib_image.h"
 
 namespace mien::cli {
 
@@ -41,6 +42,8 @@ ModuleSearchPath CommonOptions::Search() const {
   search.stdlib_dir = ResolveStdlibDir(stdlib_dir);
   search.dirs = include_dirs;
   search.allowed_dirs = allowed_dirs;
+  // Each process would otherwise parse and check the stdlib again (docs/stdlib.md).
+  search.stdlib_image = DefaultStdlibImagePath(search.stdlib_dir);
   return search;
 }
 

@@ -19,6 +19,9 @@ struct ModuleSearchPath {
   std::vector<std::string> dirs;
   std::string project_dir;                // The script's project (its mien.project's folder); empty: its own folder.
   std::vector<std::string> allowed_dirs;  // --allow-path: further folders scripts may read from.
+  // The pre-checked stdlib image (stdlib_image.h) the loader reads, and rewrites when it is
+  // missing, stale or unreadable; empty: every module is parsed and checked (the default).
+  std::string stdlib_image;
 };
 
 // The folders a script at `script_path` may read through @import and @timing: its project
