@@ -184,6 +184,21 @@ TEST(StdlibImage, CorruptImagesAreRejectedNotTrusted) {
   fs::remove_all(dir);
 }
 
+// The fuzz target's seeds (the image after its header) are whole images, so that fuzzing starts
+// from inputs that reach every field of the reader.
+TEST(StdlibImage, TheFuzzSeedsAreImages) {
+  std::string header = SerializeStdlibImage(StdlibImage{});
+  header.resize(header.size() - 5);  // The clean flag and the module count.
+  size_t seeds = 0;
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(test::SourceRoot()) / "tests" / "fuzz" / "seeds" / "stdlib_image")) {
+    std::optional<StdlibImage> image = ParseStdlibImage(header + Slurp(entry.path()));
+    EXPECT_TRUE(image) << entry.path();
+    ++seeds;
+  }
+  EXPECT_GE(seeds, 2u);
+}
+
 // Every sample and golden script, compiled with and without the image: the same diagnostics
 // (rendered as `mien` prints them) and the same timeline.
 TEST(StdlibImage, SamplesAndGoldenCasesCompileTheSameWithAndWithoutIt) {
