@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <map>
+#include <string>
+#include <unordered_map>
 
 namespace mien {
 
@@ -87,15 +89,16 @@ std::vector<Key> FrameKeys(const std::vector<double>& values, double fps) {
   return keys;
 }
 
-}  // namespace
-
-void AddSpeechChannels(const Script& script, const std::vector<TimedPhone>& phones, const std::string& alphabet,
-                       const VisemeTable& table, Timeline& timeline) {
-  if (timeline.tracks.empty() || !(timeline.fps > 0) || timeline.frame_count() <= 0) return;
+// Each track's phones, by the speaker of their word (phones without a word are left out).
+std::vector<std::vector<TimedPhone>> PhonesPerTrack(const Script& script, const std::vector<TimedPhone>& phones,
+                                                    const Timeline& timeline) {
+  // By name through a map: a scan of the tracks per speaker was speakers x tracks (80,000
+  // speakers of one word each).
+  std::unordered_map<std::string, int> track_named;
+  for (size_t t = 0; t < timeline.tracks.size(); ++t) track_named[timeline.tracks[t].speaker] = static_cast<int>(t);
   std::vector<int> track_of(script.speakers.size(), -1);
   for (size_t s = 0; s < script.speakers.size(); ++s)
-    for (size_t t = 0; t < timeline.tracks.size(); ++t)
-      if (timeline.tracks[t].speaker == script.speakers[s]) track_of[s] = static_cast<int>(t);
+    if (auto it = track_named.find(script.speakers[s]); it != track_named.end()) track_of[s] = it->second;
   std::vector<std::vector<TimedPhone>> per_track(timeline.tracks.size());
   for (const TimedPhone& p : phones) {
     if (p.word < 0 || static_cast<size_t>(p.word) >= script.word_turn.size()) continue;
@@ -103,6 +106,27 @@ void AddSpeechChannels(const Script& script, const std::vector<TimedPhone>& phon
     int track = track_of[static_cast<size_t>(speaker)];
     if (track >= 0) per_track[static_cast<size_t>(track)].push_back(p);
   }
+  return per_track;
+}
+
+}  // namespace
+
+int SpeechChannelCount(const Script& script, const std::vector<TimedPhone>& phones, const VisemeTable& table,
+                       const Timeline& timeline) {
+  if (timeline.tracks.empty() || !(timeline.fps > 0) || timeline.frame_count() <= 0) return 0;
+  int per_track = static_cast<int>(table.visemes.size());
+  for (size_t p = 0; p < table.parameters.size(); ++p)
+    if (table.AuOf(p) > 0) ++per_track;
+  int count = 0;
+  for (const std::vector<TimedPhone>& track : PhonesPerTrack(script, phones, timeline))
+    if (!track.empty()) count += per_track;
+  return count;
+}
+
+void AddSpeechChannels(const Script& script, const std::vector<TimedPhone>& phones, const std::string& alphabet,
+                       const VisemeTable& table, Timeline& timeline) {
+  if (timeline.tracks.empty() || !(timeline.fps > 0) || timeline.frame_count() <= 0) return;
+  std::vector<std::vector<TimedPhone>> per_track = PhonesPerTrack(script, phones, timeline);
   for (size_t t = 0; t < timeline.tracks.size(); ++t) {
     if (per_track[t].empty()) continue;
     std::vector<VisemeSegment> segments = MakeVisemeSegments(table, per_track[t], alphabet, timeline.duration);

@@ -268,8 +268,18 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
   // readers' bounds gets none, so that the command refuses it (E0705) before that work, not after.
   if (options.visemes && settings.visemes && !speech.phones.empty() && TimelineBoundsProblem(result.timeline).empty()) {
     VisemeTable table;
-    if (LoadVisemes(ResolveStdlibDir(options.search.stdlib_dir), sources, diagnostics, result.files_read, table))
-      AddSpeechChannels(script, speech.phones, speech.phone_alphabet, table, result.timeline);
+    if (LoadVisemes(ResolveStdlibDir(options.search.stdlib_dir), sources, diagnostics, result.files_read, table)) {
+      // Counted before they are made: a timeline whose speech channels alone take it past the
+      // bounds is refused without Coarticulate's frames x tracks x channels (4 s for 1 MB).
+      double channels = SpeechChannelCount(script, speech.phones, table, result.timeline);
+      for (const Track& track : result.timeline.tracks)
+        channels += static_cast<double>(track.channels.size() + track.speech.size() + track.visemes.size());
+      const int frames = result.timeline.frame_count();
+      if (static_cast<double>(frames) * channels > kMaxTimelineSamples)
+        result.bounds_problem = fmt::format("{} frames x {} channels is more than the limit of {} samples", frames,
+                                            channels, static_cast<long long>(kMaxTimelineSamples));
+      else AddSpeechChannels(script, speech.phones, speech.phone_alphabet, table, result.timeline);
+    }
   }
   result.produced = true;
   return result;

@@ -40,7 +40,9 @@ class CompileCommand : public Command {
     // The compiler writes only what its readers read back (export and render refuse a timeline
     // of over a day): checked before the samples are made, which is the costly part.
     if (!diagnostics.has_errors() && result.produced) {
-      if (std::string problem = TimelineBoundsProblem(result.timeline); !problem.empty()) {
+      std::string problem =
+          !result.bounds_problem.empty() ? result.bounds_problem : TimelineBoundsProblem(result.timeline);
+      if (!problem.empty()) {
         SourceRange script = sources.size() > 0 ? SourceRange{0, 0, 0} : SourceRange{};
         diagnostics.Emit(
             DiagKind::OutputTooLarge, script,

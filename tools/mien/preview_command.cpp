@@ -190,6 +190,14 @@ class PreviewCommand : public Command {
     CompileResult result = CompileFile(input_, options, sources, diagnostics);
     built.files_read = result.files_read;
     if ((diagnostics.has_errors() && !keep_errors) || !result.produced) return false;
+    // Past its readers' bounds with the speech channels, which were therefore not made: refused
+    // as `compile` refuses it, rather than shown without a moving mouth.
+    if (!result.bounds_problem.empty()) {
+      diagnostics.Emit(DiagKind::OutputTooLarge, SourceRange{0, 0, 0},
+                       "the compiled timeline is past the limits its readers hold it to: " + result.bounds_problem +
+                           " (docs/limits.md)");
+      return false;
+    }
     built.timeline = std::move(result.timeline);
     built.script = ScriptSources(sources, built.timeline);
     built.diagnostics_json = RenderJson(diagnostics);

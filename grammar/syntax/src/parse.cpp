@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 #include <optional>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -526,11 +527,23 @@ class AstBuilder {
   // Points still waiting for a next word find none in this turn.
   void EndTurn() { pending_points_.clear(); }
 
+  // Through an index by name: a scan of the list per turn was turns x speakers (80,000 speakers:
+  // 26 s). "main", pushed without it, is looked up in the list once.
   int SpeakerIndex(const std::string& name) {
-    auto it = std::find(script_.speakers.begin(), script_.speakers.end(), name);
-    if (it != script_.speakers.end()) return static_cast<int>(it - script_.speakers.begin());
-    script_.speakers.push_back(name);
-    return static_cast<int>(script_.speakers.size() - 1);
+    SpeakerIndexCatchUp();
+    auto [it, added] = speaker_index_.emplace(name, static_cast<int>(script_.speakers.size()));
+    if (added) script_.speakers.push_back(name);
+    return it->second;
+  }
+
+  bool SpeakerKnown(const std::string& name) {
+    SpeakerIndexCatchUp();
+    return speaker_index_.count(name) > 0;
+  }
+
+  void SpeakerIndexCatchUp() {
+    for (size_t i = speaker_index_.size(); i < script_.speakers.size(); ++i)
+      speaker_index_.emplace(script_.speakers[i], static_cast<int>(i));
   }
 
   void Word(antlr4::Token* token) { Word(token, TextOf(token), RangeOf(token, token)); }
@@ -706,7 +719,7 @@ class AstBuilder {
       std::string written = source_.substr(range.begin, range.end - range.begin);
       std::string folded = tag;
       for (char& c : folded) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-      bool speaks = std::find(script_.speakers.begin(), script_.speakers.end(), folded) != script_.speakers.end();
+      bool speaks = SpeakerKnown(folded);
       bool valid = !folded.empty() && std::isupper(static_cast<unsigned char>(folded[0])) &&
                    folded.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") == std::string::npos;
       if (!valid || !(speaks || (upper && words.size() > 1))) continue;
@@ -814,6 +827,8 @@ class AstBuilder {
   }
 
   Script& script_;
+  // Bookkeeping of SpeakerIndex: each of script_.speakers by name (the size tells how many are in).
+  std::unordered_map<std::string, int> speaker_index_;
   Diagnostics& diagnostics_;
   const OffsetMap& offsets_;
   antlr4::CommonTokenStream& tokens_;

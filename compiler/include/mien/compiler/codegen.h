@@ -24,5 +24,9 @@ Timeline Codegen(const Script& script, const std::vector<Instance>& instances, c
 // changes) and one Track::visemes curve per viseme. Phones without a word are left out.
 void AddSpeechChannels(const Script& script, const std::vector<TimedPhone>& phones, const std::string& alphabet,
                        const VisemeTable& table, Timeline& timeline);
+// How many channels AddSpeechChannels would add (speech channels and viseme curves), so that a
+// caller can check the timeline's bounds before that frames x channels work.
+int SpeechChannelCount(const Script& script, const std::vector<TimedPhone>& phones, const VisemeTable& table,
+                       const Timeline& timeline);
 
 }  // namespace mien

@@ -34,6 +34,10 @@ struct CompileResult {
   bool produced = false;                // A timeline was built (there may still be errors).
   std::vector<int16_t> speech;          // espeak-ng's speech for the timeline (mono PCM); empty otherwise.
   int speech_sample_rate = 0;           // Samples per second of `speech`.
+  // Set when the timeline with its speech channels would be past its readers' bounds
+  // (TimelineBoundsProblem's text): the speech channels were then not made, and the caller
+  // refuses the timeline as if they were there.
+  std::string bounds_problem;
 };
 
 // Compiles the script at `path`. Every problem is a diagnostic; the caller decides from
