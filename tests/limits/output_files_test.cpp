@@ -340,6 +340,50 @@ TEST_F(Outputs, AnOutputThatIsAnInputIsRefused) {
   }
 }
 
+// The commands that read a timeline, a capture, a Greta library or modules: each output is
+// compared with every file the run read (the same E0704 as compile's), including through a link.
+TEST_F(Outputs, ExportDiffGretaAndDictOutputsNeverReplaceTheirInputs) {
+  const std::string stdlib = ShellQuote(MIEN_LIMITS_STDLIB_DIR);
+  fs::copy_file(dir_ / "t.json", dir_ / "u.json");
+  fs::create_symlink("t.json", dir_ / "t-link.json");
+  fs::copy_file(fs::path(MIEN_LIMITS_STDLIB_DIR) / "arkit_mapping.csv", dir_ / "map.csv");
+  Spit(dir_ / "mod.mien", "@module mod\n@expression wave {\n  au AU12 C\n}\n");
+  Spit(dir_ / "lib.xml",
+       "<FaceLibrary><expressions><expression name=\"joy\"><action name=\"AU12\" intensity=\"0.5\"/>"
+       "</expression></expressions></FaceLibrary>\n");
+  struct Clash {
+    std::string args;
+    std::string victim;
+  };
+  std::vector<Clash> clashes = {
+      {"export t.json --format openface -o t.json --stdlib " + stdlib, "t.json"},
+      {"export t.json --format bml -o t-link.json --stdlib " + stdlib, "t.json"},
+      {"export t.json --format arkit --mapping map.csv -o map.csv", "map.csv"},
+      {"diff t.json u.json --csv u.json", "u.json"},
+      {"dict export -m mod.mien -o mod.mien --stdlib " + stdlib, "mod.mien"},
+  };
+#ifdef MIEN_LIMITS_WITH_GRETA
+  clashes.push_back({"import-greta lib.xml -o lib.xml --stdlib " + stdlib, "lib.xml"});
+#endif
+#ifdef MIEN_LIMITS_WITH_RUNTIME
+  clashes.push_back({"export t.json --format glb -o t.json --stdlib " + stdlib, "t.json"});
+  // Refused before a browser is started: these run as quickly without Chromium.
+  clashes.push_back({"dict sheet -m mod.mien -o mod.mien --stdlib " + stdlib, "mod.mien"});
+  clashes.push_back({"dict show wave -m mod.mien --still mod.mien --stdlib " + stdlib, "mod.mien"});
+#endif
+  for (const Clash& c : clashes) {
+    SCOPED_TRACE(c.args);
+    const fs::path victim = dir_ / c.victim;
+    const std::string before = Slurp(victim);
+    Outcome o = Mien(c.args);
+    EXPECT_EQ(o.exit_code, 1) << o.err;
+    EXPECT_NE(o.err.find("E0704"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("is also an input of this run"), std::string::npos) << o.err;
+    EXPECT_EQ(Slurp(victim), before);
+  }
+  EXPECT_TRUE(fs::is_symlink(dir_ / "t-link.json"));
+}
+
 TEST_F(Outputs, TwoOutputsOfOneRunMayNotBeTheSameFile) {
   NeedModel();
   std::vector<std::string> runs = {

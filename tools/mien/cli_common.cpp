@@ -203,4 +203,10 @@ bool CheckOutputs(const std::vector<OutputArg>& outputs, const std::vector<std::
   return ok;
 }
 
+std::vector<std::string> SourcePaths(const SourceManager& sources) {
+  std::vector<std::string> paths;
+  for (int i = 0; i < sources.size(); ++i) paths.push_back(sources.file(static_cast<FileId>(i)).path());
+  return paths;
+}
+
 }  // namespace mien::cli

@@ -84,5 +84,8 @@ struct OutputArg {
 // through, never replaced) and empty paths are not compared. Call it before writing anything.
 bool CheckOutputs(const std::vector<OutputArg>& outputs, const std::vector<std::string>& inputs,
                   Diagnostics& diagnostics);
+// The path of every file registered in `sources` (everything the run has read so far), for
+// CheckOutputs' inputs.
+std::vector<std::string> SourcePaths(const SourceManager& sources);
 
 }  // namespace mien::cli

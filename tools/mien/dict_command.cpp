@@ -86,6 +86,7 @@ class DictCommand : public Command {
     std::vector<std::string> names = modules_.empty() ? std::vector<std::string>{"stdlib"} : modules_;
     LoadResult loaded = LoadModules(names, sources, diagnostics, common_.Search());
     const Dictionary& dict = loaded.dictionary;
+    files_read_ = loaded.files_read;
     int status = kExitOk;
     if (action_ == "check") {
       CheckDictionary(dict, diagnostics);
@@ -184,6 +185,8 @@ class DictCommand : public Command {
       return kExitOk;
     }
     std::string error;
+    // The JSON never replaces a module it was made from.
+    if (!CheckOutputs({{"-o", output_}}, files_read_, diagnostics)) return kExitInputError;
     if (!WriteFileAtomically(output_, json, error)) {
       diagnostics.EmitForPath(DiagKind::OutputNotWritable, output_, error);
       return kExitInputError;
@@ -223,8 +226,8 @@ class DictCommand : public Command {
   int ShowStill(const Dictionary& dict, SourceManager& sources, Diagnostics& diagnostics) {
     const Expression* e = dict.Lookup(query_);
     Timeline timeline;
+    if (!CheckOutputs({{"--still", still_}}, files_read_, diagnostics)) return kExitInputError;
     if (!e || !CompileEntry(*e, timeline, diagnostics)) return kExitInputError;
-    if (!CheckOutputs({{"--still", still_}}, {}, diagnostics)) return kExitInputError;
     const double apex = timeline.tracks[0].instances[0].attack_peak;
     std::string page;
     if (!MakePreviewPage(timeline, preview_, PreviewScript{}, "", "", e->name, still_, page, nullptr, sources,
@@ -238,6 +241,8 @@ class DictCommand : public Command {
   // Every entry (of --category) compiled alone and laid end to end on one timeline, 0.5 s apart,
   // and one contact-sheet cell per entry at its apex.
   int Sheet(const Dictionary& dict, SourceManager& sources, Diagnostics& diagnostics) {
+    // Before the entries are compiled and a browser started: the sheet never replaces a module.
+    if (!CheckOutputs({{"-o", sheet_output_}}, files_read_, diagnostics)) return kExitInputError;
     Timeline all;
     Track merged;
     merged.speaker = "main";
@@ -293,7 +298,6 @@ class DictCommand : public Command {
     }
     PreviewOptions options = preview_;
     if (options.size.empty()) options.size = "200x200";  // 241 stdlib cells: a 3200x3200 sheet.
-    if (!CheckOutputs({{"-o", sheet_output_}}, {}, diagnostics)) return kExitInputError;
     std::string page;
     if (!MakePreviewPage(all, options, PreviewScript{}, "", "", "dictionary", sheet_output_, page, nullptr, sources,
                          diagnostics) ||
@@ -311,6 +315,7 @@ class DictCommand : public Command {
   std::vector<std::string> modules_;
   std::string action_, query_, category_, output_ = "-";
   int au_ = 0;
+  std::vector<std::string> files_read_;  // The modules loaded: no output may replace one.
   CommonOptions common_;
 };
 

@@ -63,6 +63,9 @@ class DiffCommand : public Command {
     interop::TimelineDiff diff = interop::DiffTimelines(*a, ta, *b, tb);
     std::cout << interop::FormatDiffTable(diff);
     std::string error;
+    std::vector<std::string> inputs = SourcePaths(sources);
+    inputs.insert(inputs.end(), {a_, b_, mapping_});
+    if (!csv_.empty() && !CheckOutputs({{"--csv", csv_}}, inputs, diagnostics)) return kExitInputError;
     if (!csv_.empty() && !WriteFileAtomically(csv_, interop::FormatDiffCsv(diff), error)) {
       diagnostics.EmitForPath(DiagKind::OutputNotWritable, csv_, error);
       return kExitInputError;

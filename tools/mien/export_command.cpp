@@ -81,6 +81,7 @@ class ExportCommand : public Command {
     SourceManager sources;
     Diagnostics diagnostics(sources);
     if (strict_) diagnostics.policy().SetSeverity(DiagKind::ExportChannelDropped, Severity::Error);
+    sources_ = &sources;
     int code = Export(sources, diagnostics);
     PrintDiagnostics(diagnostics, common_);
     return diagnostics.has_errors() ? (code == kExitUsage ? kExitUsage : kExitInputError) : kExitOk;
@@ -220,6 +221,10 @@ class ExportCommand : public Command {
       std::cout << text;
       return kExitOk;
     }
+    // No output replaces the timeline, the mapping, the mesh or the model it was made from.
+    std::vector<std::string> inputs = SourcePaths(*sources_);
+    inputs.insert(inputs.end(), {input_, mapping_, mesh_, model_});
+    if (!CheckOutputs({{"-o", path}}, inputs, diagnostics)) return kExitInputError;
     if (!WriteFileAtomically(path, text, error)) {
       diagnostics.EmitForPath(DiagKind::OutputNotWritable, path, error);
       return kExitInputError;
@@ -228,6 +233,7 @@ class ExportCommand : public Command {
   }
 
   std::string input_, format_, output_, track_, mapping_, mesh_, model_;
+  const SourceManager* sources_ = nullptr;  // The run's, for the inputs Write must not replace.
   int fps_ = 60;
   double threshold_ = 0.2;
   bool no_lexemes_ = false;

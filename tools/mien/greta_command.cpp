@@ -50,6 +50,17 @@ class GretaImportCommand : public Command {
       return kExitOk;
     }
     std::string error;
+    // The module never replaces the XML it was imported from.
+    {
+      SourceManager check_sources;
+      Diagnostics check(check_sources);
+      std::vector<std::string> inputs = SourcePaths(sources);
+      inputs.push_back(input_);
+      if (!CheckOutputs({{"-o", output_}}, inputs, check)) {
+        PrintDiagnostics(check, common_);
+        return kExitInputError;
+      }
+    }
     if (!WriteFileAtomically(output_, result.module_text, error)) {
       std::cerr << fmt::format("mien import-greta: error: cannot write '{}': {}\n", output_, error);
       return kExitInputError;
