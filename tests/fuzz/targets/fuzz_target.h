@@ -32,7 +32,7 @@ bool RegisterTarget(const char* name, TargetFn fn);
 // quadratic pass; every input up to 1 MB must take under 2 s and 512 MB in a plain build)
 //
 // CPU time: 0.25 s plus 20 s per MB of input, times kSanitizerSlowdown under libFuzzer's
-// instrumented build (ASan + UBSan + coverage run 5-10x slower than -O2): 1.3 s for a 4 KB
+// instrumented build (ASan + UBSan + coverage run 5-10x slower than -O2): 1.66 s for a 4 KB
 // script under the sanitizers, 0.3 s in the replay build. Memory (libFuzzer build, through the
 // sanitizer allocator's hooks): at most 64 MB plus 256 bytes per input byte live at once (ANTLR
 // keeps about 150 bytes per input byte). tools/ci/fuzz.sh sets -timeout and -rss_limit_mb above
