@@ -31,3 +31,11 @@ target_link_libraries(lsp_bench PRIVATE mien_lsp benchmark::benchmark nlohmann_j
 target_compile_definitions(lsp_bench PRIVATE MIEN_BENCH_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib"
   MIEN_BENCH_BINARY="$<TARGET_FILE:mien>")
 add_dependencies(lsp_bench mien)
+
+# Size sweep (size_sweep_bench.cpp): every reader and pass at 64 KiB to 1 MiB of generated input,
+# the growth exponent per reader; exits 1 when one is above 1.3 (super-linear).
+add_executable(size_sweep_bench size_sweep_bench.cpp)
+target_link_libraries(size_sweep_bench PRIVATE mien_lsp fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(size_sweep_bench PRIVATE MIEN_BENCH_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib"
+  MIEN_BENCH_BINARY="$<TARGET_FILE:mien>")
+add_dependencies(size_sweep_bench mien)
