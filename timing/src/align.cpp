@@ -120,6 +120,19 @@ std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std:
   // Rows i, i-1, ..., i-kMaxParts of costs, as a ring.
   std::vector<std::vector<int>> rows(kMaxParts + 1, std::vector<int>(width, INT_MAX / 2));
   auto row = [&](int i) -> std::vector<int>& { return rows[i % (kMaxParts + 1)]; };
+  // Prefix sums of the words' lengths and of the empty ones, so that a merge or split is tried
+  // only where the lengths add up: one subtraction per cell instead of a call of IsConcat (four
+  // per cell were 45% of aligning 12,000 words: size_sweep_bench's TextGrid case).
+  std::vector<size_t> s_length(static_cast<size_t>(n) + 1, 0), t_length(static_cast<size_t>(m) + 1, 0);
+  std::vector<int> s_empty(static_cast<size_t>(n) + 1, 0), t_empty(static_cast<size_t>(m) + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    s_length[i + 1] = s_length[i] + s[s0 + i].norm.size();
+    s_empty[i + 1] = s_empty[i] + (s[s0 + i].norm.empty() ? 1 : 0);
+  }
+  for (int j = 0; j < m; ++j) {
+    t_length[j + 1] = t_length[j] + t[t0 + j].norm.size();
+    t_empty[j + 1] = t_empty[j] + (t[t0 + j].norm.empty() ? 1 : 0);
+  }
   for (int i = 0; i <= n; ++i) {
     std::vector<int>& cur = row(i);
     std::fill(cur.begin(), cur.end(), INT_MAX / 2);
@@ -141,8 +154,12 @@ std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std:
         const Word& c = t[t0 + j - 1];
         if (a.id >= 0 && a.id == c.id) offer(row(i - 1)[j - 1] + kMatch, Exact);
         for (int k = 2; k <= kMaxParts; ++k) {
-          if (j >= k && IsConcat(a.norm, t, t0 + j - k, k)) offer(row(i - 1)[j - k] + kMerge, k == 2 ? Merge2 : Merge3);
-          if (i >= k && IsConcat(c.norm, s, s0 + i - k, k)) offer(row(i - k)[j - 1] + kMerge, k == 2 ? Split2 : Split3);
+          if (j >= k && t_length[j] - t_length[j - k] == a.norm.size() && t_empty[j] == t_empty[j - k] &&
+              IsConcat(a.norm, t, t0 + j - k, k))
+            offer(row(i - 1)[j - k] + kMerge, k == 2 ? Merge2 : Merge3);
+          if (i >= k && s_length[i] - s_length[i - k] == c.norm.size() && s_empty[i] == s_empty[i - k] &&
+              IsConcat(c.norm, s, s0 + i - k, k))
+            offer(row(i - k)[j - 1] + kMerge, k == 2 ? Split2 : Split3);
         }
       }
       if (i > 0) offer(row(i - 1)[j] + kDelete, Delete);
