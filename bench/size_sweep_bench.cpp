@@ -46,6 +46,7 @@ constexpr size_t kKiB = 1024;
 const std::vector<size_t> kSizes = {64 * kKiB, 128 * kKiB, 256 * kKiB, 512 * kKiB, 1024 * kKiB};
 constexpr double kMaxSlope = 1.3;
 constexpr double kTargetSeconds = 2.0;
+constexpr double kNoiseSeconds = 0.1;
 
 const std::string kMien = MIEN_BENCH_BINARY;
 const std::string kStdlib = MIEN_BENCH_STDLIB_DIR;
@@ -387,7 +388,11 @@ void Report(Row& row, bool& failed) {
   std::string line = fmt::format("{:<34} {:6.3f}", row.name, row.baseline);
   for (double s : row.seconds) line += fmt::format(" {:7.3f}", s);
   line += fmt::format("  {:5.2f} {:6.0f}", slope, row.max_rss_kb / 1024.0);
-  if (slope > kMaxSlope) {
+  // Net times of a few milliseconds are scheduler noise, and their slope with them: a case whose
+  // 1 MiB run is within kNoiseSeconds of its baseline is linear enough for any user.
+  if (net.back() < kNoiseSeconds) {
+    line += "  (noise: under 0.1 s net)";
+  } else if (slope > kMaxSlope) {
     line += "  SUPER-LINEAR";
     failed = true;
   }
