@@ -647,6 +647,27 @@ TEST_F(Outputs, ACompiledTimelinePastItsReadersLimitsIsNotWritten) {
   EXPECT_EQ(Mien("diff c.json c.json").exit_code, 0);
 }
 
+TEST_F(Outputs, SpeechChannelsThatWouldTakeATimelinePastItsBoundsAreCountedBeforeTheyAreMade) {
+  // 1.8 M frames of two tracks: 2 AU channels fit, with the 2 x 26 speech channels and viseme
+  // curves they do not. They are counted, not made (1.8 M frames x 2 tracks of coarticulation
+  // took over 1 GB), so 1 GB of address space is enough to be refused; under AddressSanitizer,
+  // which reserves terabytes at start, only the time is bounded.
+  Spit(dir_ / "speech.mien", "@fps 1000\n@set timing.turn-pause 600s\nA: Hi [AU12].\nB: Hi [AU12].\nA: Hi.\nB: Hi.\n");
+  Outcome o = Mien("compile speech.mien -o c.json --speech text --no-wav",
+                   test::kUnderAddressSanitizer ? "timeout 60" : "ulimit -v 1000000; timeout 60");
+  EXPECT_EQ(o.exit_code, 1) << o.err;
+  EXPECT_NE(o.err.find("speech.mien:1:1: error: the compiled timeline is past the limits its readers hold it to: "
+                       "1801089 frames x 54 channels is more than the limit of 67108864 samples (docs/limits.md) "
+                       "[E0705]"),
+            std::string::npos)
+      << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.json"));
+  // Without the speech channels the same timeline is within the bounds, and written.
+  o = Mien("compile speech.mien -o c.json --speech text --no-wav --no-visemes");
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(dir_ / "c.json"));
+}
+
 TEST_F(Outputs, ImportsAndTimingFilesThatAreNotRegularFilesAreNamedNotWaitedFor) {
   fs::create_directory(dir_ / "folder");
   ASSERT_EQ(mkfifo((dir_ / "fifo").c_str(), 0644), 0);
