@@ -340,6 +340,50 @@ TEST_F(Outputs, AnOutputThatIsAnInputIsRefused) {
   }
 }
 
+// The commands that read a timeline, a capture, a Greta library or modules: each output is
+// compared with every file the run read (the same E0704 as compile's), including through a link.
+TEST_F(Outputs, ExportDiffGretaAndDictOutputsNeverReplaceTheirInputs) {
+  const std::string stdlib = ShellQuote(MIEN_LIMITS_STDLIB_DIR);
+  fs::copy_file(dir_ / "t.json", dir_ / "u.json");
+  fs::create_symlink("t.json", dir_ / "t-link.json");
+  fs::copy_file(fs::path(MIEN_LIMITS_STDLIB_DIR) / "arkit_mapping.csv", dir_ / "map.csv");
+  Spit(dir_ / "mod.mien", "@module mod\n@expression wave {\n  au AU12 C\n}\n");
+  Spit(dir_ / "lib.xml",
+       "<FaceLibrary><expressions><expression name=\"joy\"><action name=\"AU12\" intensity=\"0.5\"/>"
+       "</expression></expressions></FaceLibrary>\n");
+  struct Clash {
+    std::string args;
+    std::string victim;
+  };
+  std::vector<Clash> clashes = {
+      {"export t.json --format openface -o t.json --stdlib " + stdlib, "t.json"},
+      {"export t.json --format bml -o t-link.json --stdlib " + stdlib, "t.json"},
+      {"export t.json --format arkit --mapping map.csv -o map.csv", "map.csv"},
+      {"diff t.json u.json --csv u.json", "u.json"},
+      {"dict export -m mod.mien -o mod.mien --stdlib " + stdlib, "mod.mien"},
+  };
+#ifdef MIEN_LIMITS_WITH_GRETA
+  clashes.push_back({"import-greta lib.xml -o lib.xml --stdlib " + stdlib, "lib.xml"});
+#endif
+#ifdef MIEN_LIMITS_WITH_RUNTIME
+  clashes.push_back({"export t.json --format glb -o t.json --stdlib " + stdlib, "t.json"});
+  // Refused before a browser is started: these run as quickly without Chromium.
+  clashes.push_back({"dict sheet -m mod.mien -o mod.mien --stdlib " + stdlib, "mod.mien"});
+  clashes.push_back({"dict show wave -m mod.mien --still mod.mien --stdlib " + stdlib, "mod.mien"});
+#endif
+  for (const Clash& c : clashes) {
+    SCOPED_TRACE(c.args);
+    const fs::path victim = dir_ / c.victim;
+    const std::string before = Slurp(victim);
+    Outcome o = Mien(c.args);
+    EXPECT_EQ(o.exit_code, 1) << o.err;
+    EXPECT_NE(o.err.find("E0704"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("is also an input of this run"), std::string::npos) << o.err;
+    EXPECT_EQ(Slurp(victim), before);
+  }
+  EXPECT_TRUE(fs::is_symlink(dir_ / "t-link.json"));
+}
+
 TEST_F(Outputs, TwoOutputsOfOneRunMayNotBeTheSameFile) {
   NeedModel();
   std::vector<std::string> runs = {
@@ -601,6 +645,27 @@ TEST_F(Outputs, ACompiledTimelinePastItsReadersLimitsIsNotWritten) {
   o = Mien("compile ok.mien -o c.json --speech text --no-wav");
   EXPECT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(Mien("diff c.json c.json").exit_code, 0);
+}
+
+TEST_F(Outputs, SpeechChannelsThatWouldTakeATimelinePastItsBoundsAreCountedBeforeTheyAreMade) {
+  // 1.8 M frames of two tracks: 2 AU channels fit, with the 2 x 26 speech channels and viseme
+  // curves they do not. They are counted, not made (1.8 M frames x 2 tracks of coarticulation
+  // took over 1 GB), so 1 GB of address space is enough to be refused; under AddressSanitizer,
+  // which reserves terabytes at start, only the time is bounded.
+  Spit(dir_ / "speech.mien", "@fps 1000\n@set timing.turn-pause 600s\nA: Hi [AU12].\nB: Hi [AU12].\nA: Hi.\nB: Hi.\n");
+  Outcome o = Mien("compile speech.mien -o c.json --speech text --no-wav",
+                   test::kUnderAddressSanitizer ? "timeout 60" : "ulimit -v 1000000; timeout 60");
+  EXPECT_EQ(o.exit_code, 1) << o.err;
+  EXPECT_NE(o.err.find("speech.mien:1:1: error: the compiled timeline is past the limits its readers hold it to: "
+                       "1801089 frames x 54 channels is more than the limit of 67108864 samples (docs/limits.md) "
+                       "[E0705]"),
+            std::string::npos)
+      << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.json"));
+  // Without the speech channels the same timeline is within the bounds, and written.
+  o = Mien("compile speech.mien -o c.json --speech text --no-wav --no-visemes");
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(dir_ / "c.json"));
 }
 
 TEST_F(Outputs, ImportsAndTimingFilesThatAreNotRegularFilesAreNamedNotWaitedFor) {
