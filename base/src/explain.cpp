@@ -71,6 +71,22 @@ const Explanation kExplanations[] = {
      "script seems to ask for.",
      "{happiness: What a [happiness_strong] day.}",
      "Lower one intensity (e.g. [happiness_strong 40%]) or let the instances not overlap."},
+    {DiagKind::LipsClosedOverSpeech,
+     "Nobody speaks through pressed, tightened or sucked-in lips (AU24, AU23, AU28): the lips must part "
+     "and close for the words. While the face speaks the visemes own the mouth AUs they drive (AU24, "
+     "AU28: docs/visemes.md), so such an expression held over two or more words (at a third of its "
+     "intensity or more at each word's middle) shows only in the pauses; one the speech does not drive "
+     "(AU23) stays on and fights the visemes.",
+     "{AU24: Please do not say that.}",
+     "Press the lips before or after the words (a point emblem in a pause), or compile with "
+     "--no-visemes when the mouth is driven elsewhere."},
+    {DiagKind::MouthOpenOverBilabial,
+     "An expression that holds the mouth open (AU25 lips part, AU26 jaw drop, AU27 mouth stretch, at a "
+     "third of its intensity or more) over a /p b m/ cannot keep it open there: the lips close for the "
+     "bilabial (docs/visemes.md, the closure rule), so the open mouth snaps shut and opens again.",
+     "{AU27: Mama made a map.}",
+     "Let the open mouth end before the bilabial or start after it, open it with a smaller intensity, or "
+     "compile with --no-visemes when the mouth is driven elsewhere."},
     {DiagKind::UsuallyFollows,
      "The dictionary records co-occurrence habits ('follows'): relief usually follows fear or surprise, "
      "for example. When an instance appears without its usual predecessor on the same track within the "

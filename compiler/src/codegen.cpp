@@ -76,14 +76,28 @@ Timeline Codegen(const Script& script, const std::vector<Instance>& instances, c
 
 namespace {
 
-// Keys at each frame, without the inner keys of runs of one value (smoothstep between two equal
-// keys is that value, so the curve still passes through every frame's value).
-std::vector<Key> FrameKeys(const std::vector<double>& values, double fps) {
-  std::vector<Key> keys;
-  for (size_t i = 0; i < values.size(); ++i) {
-    bool inner = i > 0 && i + 1 < values.size() && values[i - 1] == values[i] && values[i + 1] == values[i];
-    if (!inner) keys.push_back(Key{static_cast<double>(i) / fps, values[i]});
+// The frames where a lip closure begins and ends its full weight (the closure window's flat top,
+// where the mouth is exactly the closure viseme's shape): thinning keeps them as keys, so every
+// closure keeps its exact value and time (docs/visemes.md).
+std::vector<bool> ClosureFrames(const VisemeTable& table, const MouthCurves& mouth) {
+  const size_t frames = mouth.weights.empty() ? 0 : mouth.weights[0].size();
+  std::vector<bool> keep(frames, false);
+  for (size_t v = 0; v < table.visemes.size(); ++v) {
+    if (!table.visemes[v].closure) continue;
+    const std::vector<double>& w = mouth.weights[v];
+    auto full = [&](size_t i) { return w[i] >= 1 - 1e-12; };
+    for (size_t i = 0; i < frames; ++i)
+      if (full(i) && (i == 0 || !full(i - 1) || i + 1 == frames || !full(i + 1))) keep[i] = true;
   }
+  return keep;
+}
+
+// The thinned keys of one dense curve and, in `values`, the curve's values at the frames from
+// those keys, so that samples and curve agree exactly wherever the timeline is read.
+std::vector<Key> ThinKeys(std::vector<double>& values, double fps, const std::vector<bool>& keep) {
+  std::vector<Key> keys = SimplifyKeys(values, fps, kSpeechKeyTolerance, keep);
+  const Curve curve{-1, keys};
+  for (size_t i = 0; i < values.size(); ++i) values[i] = EvaluateCurve(curve, static_cast<double>(i) / fps);
   return keys;
 }
 
@@ -108,18 +122,19 @@ void AddSpeechChannels(const Script& script, const std::vector<TimedPhone>& phon
     std::vector<VisemeSegment> segments = MakeVisemeSegments(table, per_track[t], alphabet, timeline.duration);
     MouthCurves mouth = Coarticulate(table, segments, timeline.duration, timeline.fps);
     Track& track = timeline.tracks[t];
+    const std::vector<bool> keep = ClosureFrames(table, mouth);
     for (size_t p = 0; p < table.parameters.size(); ++p) {
       int au = table.AuOf(p);
       if (au <= 0) continue;  // ARKit weights are for exporters of visemes, not AU channels.
       Channel channel;
       channel.au = au;
-      channel.curves.push_back(Curve{-1, FrameKeys(mouth.parameters[p], timeline.fps)});
+      channel.curves.push_back(Curve{-1, ThinKeys(mouth.parameters[p], timeline.fps, keep)});
       channel.samples = std::move(mouth.parameters[p]);
       track.speech.push_back(std::move(channel));
     }
     std::sort(track.speech.begin(), track.speech.end(), [](const Channel& a, const Channel& b) { return a.au < b.au; });
     for (size_t v = 0; v < table.visemes.size(); ++v)
-      track.visemes.push_back(VisemeCurve{table.visemes[v].name, FrameKeys(mouth.weights[v], timeline.fps)});
+      track.visemes.push_back(VisemeCurve{table.visemes[v].name, ThinKeys(mouth.weights[v], timeline.fps, keep)});
   }
 }
 

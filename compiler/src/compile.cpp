@@ -211,6 +211,22 @@ bool LoadVisemes(const std::string& stdlib_dir, SourceManager& sources, Diagnost
   return false;
 }
 
+// What the speech rules need of the speech: each bilabial's time and speaker, and the speech's AUs.
+SpeechForRules MouthForRules(const Script& script, const std::vector<TimedPhone>& phones, const std::string& alphabet,
+                             const VisemeTable& table) {
+  SpeechForRules mouth;
+  for (size_t p = 0; p < table.parameters.size(); ++p)
+    if (table.AuOf(p) > 0) mouth.aus.insert(table.AuOf(p));
+  for (const TimedPhone& phone : phones) {
+    const int v = table.Lookup(alphabet, phone.name);
+    if (v < 0 || !table.visemes[static_cast<size_t>(v)].closure) continue;
+    if (phone.word < 0 || static_cast<size_t>(phone.word) >= script.word_turn.size()) continue;
+    const size_t turn = static_cast<size_t>(script.word_turn[static_cast<size_t>(phone.word)]);
+    mouth.bilabials.push_back({phone.start, phone.end, script.turn_speaker[turn], phone.word});
+  }
+  return mouth;
+}
+
 }  // namespace
 
 CompileResult CompileText(const std::string& path, std::string text, const CompileOptions& options,
@@ -261,16 +277,23 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
   const std::vector<TimedWord>& words = speech.words;
   std::vector<Instance> instances = MakeInstances(bound, words, dictionary.dictionary, diagnostics);
   std::vector<WordPosition> positions = AnalyzeStructure(script);
-  CheckGrammar(RuleInput{script, instances, words, positions, dictionary.dictionary, settings}, diagnostics);
+  // The viseme table is read before the rules, which judge the expressions against the mouth of
+  // the speech (W0510, W0511).
+  VisemeTable table;
+  const bool visemes =
+      options.visemes && settings.visemes && !speech.phones.empty() &&
+      LoadVisemes(ResolveStdlibDir(options.search.stdlib_dir), sources, diagnostics, result.files_read, table);
+  SpeechForRules mouth;
+  if (visemes) mouth = MouthForRules(script, speech.phones, speech.phone_alphabet, table);
+  CheckGrammar(
+      RuleInput{script, instances, words, positions, dictionary.dictionary, settings, visemes ? &mouth : nullptr},
+      diagnostics);
   result.timeline = Codegen(script, instances, words, settings, &sources.file(file));
   result.timeline.timing = speech.source;
   // The speech channels cost frames x (mouth AUs + visemes) to make: a timeline already past its
   // readers' bounds gets none, so that the command refuses it (E0705) before that work, not after.
-  if (options.visemes && settings.visemes && !speech.phones.empty() && TimelineBoundsProblem(result.timeline).empty()) {
-    VisemeTable table;
-    if (LoadVisemes(ResolveStdlibDir(options.search.stdlib_dir), sources, diagnostics, result.files_read, table))
-      AddSpeechChannels(script, speech.phones, speech.phone_alphabet, table, result.timeline);
-  }
+  if (visemes && TimelineBoundsProblem(result.timeline).empty())
+    AddSpeechChannels(script, speech.phones, speech.phone_alphabet, table, result.timeline);
   result.produced = true;
   return result;
 }

@@ -3,11 +3,13 @@
 // speech and expressions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "mien/timeline/timeline_json.h"
+#include "mien/timing/visemes.h"
 #include "support/compile_helpers.h"
 
 namespace fs = std::filesystem;
@@ -82,7 +84,8 @@ TEST(SpeechChannels, TwoSpeakersEachGetTheirOwnWordsPhones) {
   EXPECT_EQ(Runs(FullFrames(tl, tl.tracks[0], "PP"), tl.fps), 2);
   EXPECT_TRUE(FullFrames(tl, tl.tracks[1], "PP").empty());
   const TimedWord& hello = tl.tracks[1].words[0];
-  EXPECT_NEAR(Weight(*Viseme(tl.tracks[0], "sil"), 0.5 * (hello.start + hello.end)), 1, 1e-9);
+  // Within the thinning tolerance of the speech keys (SpeechKeys below).
+  EXPECT_NEAR(Weight(*Viseme(tl.tracks[0], "sil"), 0.5 * (hello.start + hello.end)), 1, kSpeechKeyTolerance);
 }
 
 TEST(SpeechChannels, TheSettingAndTheOptionTurnThemOff) {
@@ -135,7 +138,7 @@ TEST(SpeechChannels, ABrokenTableIsALocatedError) {
 // lips close on a bilabial even under an expression that opens the mouth.
 TEST(CombineSpeech, SmileKeepsTheCornersAndBilabialsCloseOverAnOpenMouth) {
   test::Compiled c = test::CompileString("@fps 100\n{AU12+AU27: Mama made a map.}\n");
-  ASSERT_EQ(c.Codes(), "") << c.Text();
+  ASSERT_EQ(c.Codes(), "W0511") << c.Text();  // The open mouth meets the bilabials (SpeechRules).
   const Timeline& tl = c.result.timeline;
   const Track& track = tl.tracks[0];
   std::vector<double> closed = FullFrames(tl, track, "PP");
@@ -168,9 +171,10 @@ TEST(CombineSpeech, SmileKeepsTheCornersAndBilabialsCloseOverAnOpenMouth) {
     }
   }
   // In silence the expression shows as written: 0.15 s before the first phone the speech's
-  // activity is the first phone's dominance there, below 1e-5.
+  // activity is the first phone's dominance there, below 1e-5, plus the thinning of the rest
+  // viseme's keys (at most kSpeechKeyTolerance).
   EXPECT_NEAR(CombinedValue(track, 27, Side::None, 0.05, tl.blend),
-              EvaluateChannel(*track.Find(27, Side::None), 0.05, tl.blend), 1e-5);
+              EvaluateChannel(*track.Find(27, Side::None), 0.05, tl.blend), 1e-5 + kSpeechKeyTolerance);
   // The point rule, CombinedValue, agrees with the sampled one at every frame.
   for (int f = 0; f < tl.frame_count(); f += 7)
     EXPECT_NEAR(shown_value(26, Side::None, f / tl.fps), CombinedValue(track, 26, Side::None, f / tl.fps, tl.blend),
@@ -219,6 +223,143 @@ TEST(TimelineJson, VersionTwoRoundTripsTheSpeechAndVersionOneStillReads) {
   sided.replace(side_at, 10, "\"side\": \"L\"");
   EXPECT_FALSE(TimelineFromJson(sided, back, error));
   EXPECT_EQ(error, "tracks[0]: speech channels have no side");
+}
+
+// The speech channels hold thinned keys (SimplifyKeys): for a class of sentences (bilabial-rich,
+// rounded, open, none at all; 25, 30 and 100 fps) every channel and viseme weight is within
+// kSpeechKeyTolerance of the dense coarticulated curve at every frame, each lip closure keeps its
+// exact keys, and the keys are far fewer than the frames. The dense reference is the same
+// coarticulation of the same phones (the text model's letter phones over the compiled words).
+TEST(SpeechKeys, ThinnedWithinTheToleranceAndClosuresExact) {
+  VisemeTable table;
+  VisemeTableError table_error;
+  ASSERT_TRUE(LoadVisemeTable(test::StdlibDir(), table, table_error)) << table_error.message;
+  const int pp = table.Find("PP"), sil = table.Find("sil");
+  ASSERT_GE(pp, 0);
+  size_t keys = 0, frames_total = 0;
+  for (const char* sentence :
+       {"Mama made a map.", "Peter Piper picked a peck of pickled peppers.", "Bob, maybe by the bay, be brave.",
+        "Soon you will choose the blue shoes.", "Ah, father, what a large hall!", "Nice to see a kitten at sea."}) {
+    for (int fps : {25, 30, 100}) {
+      SCOPED_TRACE(std::string(sentence) + " at " + std::to_string(fps) + " fps");
+      test::Compiled c = test::CompileString("@fps " + std::to_string(fps) + "\n" + sentence + "\n");
+      ASSERT_EQ(c.Codes(), "") << c.Text();
+      const Timeline& tl = c.result.timeline;
+      const Track& track = tl.tracks.at(0);
+      std::vector<TimedPhone> phones;
+      for (size_t k = 0; k < track.words.size(); ++k) {
+        std::vector<TimedPhone> spread = SpreadPhones(LetterPhones(track.words[k].text), track.words[k].start,
+                                                      track.words[k].end, static_cast<int>(k));
+        phones.insert(phones.end(), spread.begin(), spread.end());
+      }
+      MouthCurves dense =
+          Coarticulate(table, MakeVisemeSegments(table, phones, kPhonesArpabet, tl.duration), tl.duration, tl.fps);
+      const int frames = tl.frame_count();
+      ASSERT_EQ(dense.weights.at(0).size(), static_cast<size_t>(frames));
+      frames_total += static_cast<size_t>(frames) * (track.speech.size() + track.visemes.size());
+      std::vector<double> scratch;
+      for (const Channel& ch : track.speech) {
+        const size_t p = static_cast<size_t>(
+            std::find(table.parameters.begin(), table.parameters.end(), "AU" + std::to_string(ch.au)) -
+            table.parameters.begin());
+        ASSERT_LT(p, table.parameters.size());
+        keys += ch.curves.at(0).keys.size();
+        for (int f = 0; f < frames; ++f) {
+          const double thinned = EvaluateChannel(ch, f / tl.fps, Blend::Max);
+          EXPECT_LE(std::abs(thinned - dense.parameters[p][static_cast<size_t>(f)]), kSpeechKeyTolerance)
+              << ch.Name() << " frame " << f;
+          EXPECT_EQ(ch.samples.at(static_cast<size_t>(f)), thinned);  // Samples are the curve's values.
+          if (dense.weights[static_cast<size_t>(pp)][static_cast<size_t>(f)] >= 1 - 1e-12)
+            EXPECT_EQ(thinned, dense.parameters[p][static_cast<size_t>(f)]) << ch.Name() << " closed at frame " << f;
+        }
+      }
+      ASSERT_EQ(track.visemes.size(), table.visemes.size());
+      for (size_t v = 0; v < track.visemes.size(); ++v) {
+        keys += track.visemes[v].keys.size();
+        for (int f = 0; f < frames; ++f) {
+          const double thinned = Weight(track.visemes[v], f / tl.fps);
+          EXPECT_LE(std::abs(thinned - dense.weights[v][static_cast<size_t>(f)]), kSpeechKeyTolerance)
+              << track.visemes[v].viseme << " frame " << f;
+        }
+      }
+      // Each closure's flat top: its first and last frame are keys at their exact times, and over
+      // all of it PP has all the weight and the rest viseme none, so the speech owns the mouth.
+      for (int f = 0; f < frames; ++f) {
+        if (dense.weights[static_cast<size_t>(pp)][static_cast<size_t>(f)] < 1 - 1e-12) continue;
+        EXPECT_EQ(Weight(track.visemes[static_cast<size_t>(pp)], f / tl.fps), 1) << f;
+        EXPECT_EQ(Weight(track.visemes[static_cast<size_t>(sil)], f / tl.fps), 0) << f;
+        EXPECT_EQ(SpeechActivity(track, f / tl.fps), 1) << f;
+        const bool end = f == 0 || f + 1 == frames ||
+                         dense.weights[static_cast<size_t>(pp)][static_cast<size_t>(f - 1)] < 1 - 1e-12 ||
+                         dense.weights[static_cast<size_t>(pp)][static_cast<size_t>(f + 1)] < 1 - 1e-12;
+        if (!end) continue;
+        const std::vector<Key>& k = track.visemes[static_cast<size_t>(pp)].keys;
+        EXPECT_TRUE(std::any_of(k.begin(), k.end(), [&](const Key& key) { return key.time == f / tl.fps; })) << f;
+      }
+    }
+  }
+  // Measured: 13,876 keys for the 47,500 frame values of this class (0.29); the channels had a key
+  // per frame where the value changed.
+  EXPECT_LT(static_cast<double>(keys), 0.4 * static_cast<double>(frames_total)) << keys << " of " << frames_total;
+}
+
+// W0510 / W0511 at the emblem, with the words and bilabials they name; silent without visemes and
+// for the cases that do not hold the mouth against the speech.
+TEST(SpeechRules, MouthExpressionsThatFightTheSpeechAreFlaggedAtTheEmblem) {
+  test::Compiled pressed = test::CompileString("Hello.\n{AU24: Please do not say that.}\n");
+  EXPECT_EQ(pressed.Codes(), "W0510");
+  ASSERT_EQ(pressed.diagnostics->all().size(), 1u);
+  const Diagnostic& d = pressed.diagnostics->all()[0];
+  EXPECT_EQ(d.message,
+            "'AU24' keeps the lips pressed (AU24 at 1.00) over 5 spoken words, 'Please' to 'that'; the visemes own "
+            "AU24 while the face speaks, so it shows only in the pauses");
+  LineColumn at = pressed.sources->file(d.range.file).Locate(d.range.begin);
+  EXPECT_EQ(at.line, 2);
+  EXPECT_EQ(at.column, 1);
+  // AU23 is not a speech AU: it fights the visemes.
+  test::Compiled tight = test::CompileString("{AU23: Please do not say that.}\n");
+  ASSERT_EQ(tight.Codes(), "W0510");
+  EXPECT_NE(tight.Text().find("AU23 stays on while the visemes open and close the mouth"), std::string::npos)
+      << tight.Text();
+
+  test::Compiled open = test::CompileString("{AU27: Mama made a map.}\n");
+  EXPECT_EQ(open.Codes(), "W0511");
+  EXPECT_NE(open.Text().find("over 5 bilabials (/p b m/), the first at"), std::string::npos) << open.Text();
+
+  EXPECT_EQ(test::CompileString("Well, {AU24: fine}, so it goes.\n{AU26: Oh, how odd.}\n").Codes(), "");
+  EXPECT_EQ(test::CompileString("@set speech.visemes off\n{AU27: Mama made a map.}\n").Codes(), "");
+}
+
+// SimplifyKeys itself: the ends and the kept frames are keys; a straight run needs no inner key
+// beyond the eased ones' error; a spike within the tolerance is dropped, one past it kept.
+TEST(SpeechKeys, SimplifyKeysKeepsEndsKeptFramesAndSpikesPastTheTolerance) {
+  std::vector<double> flat(50, 0.25);
+  std::vector<Key> k = SimplifyKeys(flat, 10, 0.01);
+  ASSERT_EQ(k.size(), 2u);
+  EXPECT_EQ(k[0].time, 0);
+  EXPECT_EQ(k[1].time, 4.9);
+  std::vector<bool> keep(50, false);
+  keep[17] = true;
+  k = SimplifyKeys(flat, 10, 0.01, keep);
+  ASSERT_EQ(k.size(), 3u);
+  EXPECT_EQ(k[1].time, 1.7);
+  std::vector<double> spike = flat;
+  spike[30] = 0.25 + 0.009;
+  EXPECT_EQ(SimplifyKeys(spike, 10, 0.01).size(), 2u);
+  spike[30] = 0.25 + 0.011;
+  k = SimplifyKeys(spike, 10, 0.01);
+  EXPECT_TRUE(std::any_of(k.begin(), k.end(), [](const Key& key) { return key.time == 3.0 && key.value > 0.26; }));
+  // Within the tolerance at every frame, for a smooth curve at several tolerances; pieces of 256.
+  std::vector<double> wave(1000);
+  for (size_t i = 0; i < wave.size(); ++i) wave[i] = 0.5 + 0.5 * std::sin(i * 0.037) * std::cos(i * 0.011);
+  for (double tol : {0.02, 0.002, 0.0002}) {
+    k = SimplifyKeys(wave, 100, tol);
+    const Curve curve{-1, k};
+    for (size_t i = 0; i < wave.size(); ++i) EXPECT_LE(std::abs(EvaluateCurve(curve, i / 100.0) - wave[i]), tol) << i;
+    for (double t : {0.0, 2.56, 5.12, 7.68})
+      EXPECT_TRUE(std::any_of(k.begin(), k.end(), [&](const Key& key) { return std::abs(key.time - t) < 1e-12; })) << t;
+  }
+  EXPECT_TRUE(SimplifyKeys({}, 10, 0.01).empty());
 }
 
 }  // namespace

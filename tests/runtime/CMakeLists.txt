@@ -49,3 +49,9 @@ target_compile_definitions(runtime_validation_tests PRIVATE
   MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}")
 add_test(NAME runtime_ict_validation COMMAND runtime_validation_tests)
 set_tests_properties(runtime_ict_validation PROPERTIES LABELS validation TIMEOUT 300)
+
+# Speech on the default head (issue 18): a compiled sentence's lips on the ICT mesh, by the path
+# of `mien render`; it compiles scripts, so it links the test support (the compiler).
+add_executable(runtime_speech_face_tests speech_face_test.cpp)
+target_link_libraries(runtime_speech_face_tests PRIVATE mien_runtime mien_test_support GTest::gtest GTest::gtest_main)
+gtest_discover_tests(runtime_speech_face_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -72,6 +72,47 @@ double EvaluateCurve(const Curve& curve, double t) {
   return k0.value + (k1.value - k0.value) * s;
 }
 
+std::vector<Key> SimplifyKeys(const std::vector<double>& values, double fps, double tolerance,
+                              const std::vector<bool>& keep) {
+  const size_t n = values.size();
+  std::vector<bool> key(n, false);
+  if (n == 0) return {};
+  constexpr size_t kPiece = 256;
+  key[0] = key[n - 1] = true;
+  for (size_t i = 0; i < n; ++i) key[i] = key[i] || i % kPiece == 0 || (i < keep.size() && keep[i]);
+  // Each stretch between two forced keys is split at its worst frame until every frame is within
+  // the tolerance of the eased segment through its ends (an explicit stack: no recursion depth).
+  std::vector<std::pair<size_t, size_t>> todo;
+  for (size_t a = 0; a + 1 < n;) {
+    size_t b = a + 1;
+    while (!key[b]) ++b;
+    todo.emplace_back(a, b);
+    a = b;
+  }
+  while (!todo.empty()) {
+    auto [a, b] = todo.back();
+    todo.pop_back();
+    if (b - a < 2) continue;
+    double worst = -1;
+    size_t at = a;
+    const double span = static_cast<double>(b - a);
+    for (size_t k = a + 1; k < b; ++k) {
+      const double u = static_cast<double>(k - a) / span;
+      const double eased = values[a] + (values[b] - values[a]) * u * u * (3.0 - 2.0 * u);
+      const double error = std::abs(values[k] - eased);
+      if (error > worst) worst = error, at = k;
+    }
+    if (!(worst > tolerance)) continue;
+    key[at] = true;
+    todo.emplace_back(a, at);
+    todo.emplace_back(at, b);
+  }
+  std::vector<Key> keys;
+  for (size_t i = 0; i < n; ++i)
+    if (key[i]) keys.push_back(Key{static_cast<double>(i) / fps, values[i]});
+  return keys;
+}
+
 double EvaluateChannel(const Channel& channel, double t, Blend blend) {
   double value = 0.0;
   for (const Curve& curve : channel.curves) {

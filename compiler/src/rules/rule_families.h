@@ -11,6 +11,7 @@ void CheckPlacement(const RuleInput& input, Diagnostics& diagnostics);       // 
 void CheckHold(const RuleInput& input, Diagnostics& diagnostics);            // hold.cpp
 void CheckSaturation(const RuleInput& input, Diagnostics& diagnostics);      // saturation.cpp
 void CheckUsuallyFollows(const RuleInput& input, Diagnostics& diagnostics);  // follows.cpp
+void CheckSpeechMouth(const RuleInput& input, Diagnostics& diagnostics);     // speech.cpp
 
 // Instance indices of one track sorted by start time.
 std::vector<std::vector<size_t>> ByTrack(const std::vector<Instance>& instances);

@@ -40,6 +40,7 @@ void CheckGrammar(const RuleInput& input, Diagnostics& diagnostics) {
   rules::CheckHold(input, diagnostics);
   rules::CheckSaturation(input, diagnostics);
   rules::CheckUsuallyFollows(input, diagnostics);
+  rules::CheckSpeechMouth(input, diagnostics);
 }
 
 }  // namespace mien

@@ -125,6 +125,22 @@ int FindTrack(const Timeline& timeline, const std::string& spec);
 
 // Value of one curve at time t, by the easing documented on Curve.
 double EvaluateCurve(const Curve& curve, double t);
+// How far the speech channels' thinned keys may stray from the dense curve they replace, in
+// intensity: half of an 8-bit step (1/510), so a consumer that quantises to 8 bits (a PNG, a
+// byte weight) rounds the thinned and the dense value at most one step apart, and one step of
+// OpenFace's CSV (AU_r to two decimals on its 0-5 scale, 0.002). ARKit and glTF weights are floats.
+constexpr double kSpeechKeyTolerance = 1.0 / 510;
+
+// Keys at frame times (frame i at i / fps) that reproduce `values` within `tolerance` at every
+// frame under the smoothstep easing of Curve: Douglas-Peucker (Ramer 1972; Douglas & Peucker
+// 1973) over (time, value), with the distance measured vertically against the eased segment
+// rather than the chord, since the easing is what consumers evaluate. The first and last frame
+// and every frame with keep[i] (a lip closure's ends) are keys with their exact time and value;
+// so are the ends of pieces of at most 256 frames, which bound the work to 256 evaluations per
+// frame. `keep` is empty or values.size() long; fps > 0; an empty `values` gives no keys.
+std::vector<Key> SimplifyKeys(const std::vector<double>& values, double fps, double tolerance,
+                              const std::vector<bool>& keep = {});
+
 // Value of a channel at time t: its curves combined by `blend`.
 double EvaluateChannel(const Channel& channel, double t, Blend blend);
 
