@@ -13,20 +13,21 @@ using test::CompileString;
 TEST(ExclusiveAus, OverlappingJawDropAndStretchIsAnError) {
   // Held together (the point inside the span) they overlap for real ...
   auto c = CompileString("{AU26: Open [AU27] wide.}");
-  ASSERT_EQ(c.Codes(), "E0501") << c.Text();
+  ASSERT_EQ(c.Codes(), "W0511 E0501") << c.Text();
   EXPECT_EQ(c.diagnostics->all()[0].notes.size(), 1u);
   // ... one after the other the later takes the jaw over (issue 11: sequences are not errors).
-  EXPECT_EQ(CompileString("[AU26] Open [AU27] wide.").Codes(), "");
+  // (W0511: the jaw drop is held over the /p/ of "Open".)
+  EXPECT_EQ(CompileString("[AU26] Open [AU27] wide.").Codes(), "W0511");
 }
 
 TEST(ExclusiveAus, InOneRawEmblem) {
   auto c = CompileString("[AU26+AU27] Open.");
-  EXPECT_EQ(c.Codes(), "E0501") << c.Text();
+  EXPECT_EQ(c.Codes(), "E0501 W0511") << c.Text();
 }
 
 TEST(ExclusiveAus, SequentialInstancesAreFine) {
   auto c = CompileString("[AU26 dur=0.3s] Open. And now, after a long pause, really much later. [AU27] wide.");
-  EXPECT_EQ(c.Codes(), "") << c.Text();
+  EXPECT_EQ(c.Codes(), "W0511") << c.Text();
 }
 
 TEST(ExclusiveAus, DifferentSidesDoNotCollide) {
@@ -88,7 +89,7 @@ TEST(AuSaturation, OverlappingStrongInstancesOfOneAu) {
 
 TEST(UsuallyFollows, NoteWhenThePredecessorIsMissing) {
   auto c = CompileString("[relief] Finally home.");
-  EXPECT_EQ(c.Codes(), "N0507") << c.Text();
+  EXPECT_EQ(c.Codes(), "N0507 W0511") << c.Text();
   // 'relief' follows 'fear' here; only 'fear' itself lacks its usual predecessor (surprise).
   auto ok = CompileString("[fear dur=0.5s] Oh no. [relief] Finally home.");
   EXPECT_EQ(ok.Count(DiagKind::UsuallyFollows), 1) << ok.Text();
@@ -146,7 +147,7 @@ TEST(Settings, FpsChangesTheSampling) {
 TEST(Driver, EverythingIsReportedTogether) {
   // A syntax error does not hide the others.
   auto c = CompileString("Hello [smlie] there ] and {AU26: open [AU27] wide.}");
-  EXPECT_EQ(c.Codes(), "E0201 E0101 E0501") << c.Text();
+  EXPECT_EQ(c.Codes(), "E0201 E0101 W0511 E0501") << c.Text();
 }
 
 TEST(Driver, EmptyInputIsAWarning) { EXPECT_EQ(CompileString("").Codes(), "W0003"); }

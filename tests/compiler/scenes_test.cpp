@@ -145,7 +145,7 @@ TEST(Sequences, OrdinaryScenesAreNotErrors) {
 
 TEST(Sequences, HeldTogetherSaysHowFarToMove) {
   auto c = test::CompileString("{AU26 dur=2s: Open [AU27] wide now.}");
-  ASSERT_EQ(c.Codes(), "E0501") << c.Text();
+  ASSERT_EQ(c.Codes(), "W0511 E0501") << c.Text();
   EXPECT_NE(c.Text().find("move 'AU27' at least"), std::string::npos) << c.Text();
 }
 
@@ -445,7 +445,7 @@ TEST(Messages, IgnorePragmasAndRulesAgreeWithExplain) {
   }
   // A relaxable rule may be silenced on its line.
   auto nested = test::CompileString("{AU26 dur=2s: Open [AU27] wide now.}  # mien: ignore E0501\n");
-  EXPECT_EQ(nested.Codes(), "") << nested.Text();
+  EXPECT_EQ(nested.Codes(), "W0511") << nested.Text();
 }
 
 TEST(LintNoise, SaturationOnlyWhereSomethingClips) {
