@@ -81,9 +81,10 @@ const Explanation kExplanations[] = {
      "Press the lips before or after the words (a point emblem in a pause), or compile with "
      "--no-visemes when the mouth is driven elsewhere."},
     {DiagKind::MouthOpenOverBilabial,
-     "An expression that holds the mouth open (AU25 lips part, AU26 jaw drop, AU27 mouth stretch, at a "
-     "third of its intensity or more) over a /p b m/ cannot keep it open there: the lips close for the "
-     "bilabial (docs/visemes.md, the closure rule), so the open mouth snaps shut and opens again.",
+     "An expression that holds the mouth wide open (AU27 mouth stretch at 0.3 or more, or AU26 jaw drop at "
+     "0.9 or more) over a /p b m/ cannot keep it open there: the lips close for the bilabial "
+     "(docs/visemes.md, the closure rule), so the open mouth snaps shut and opens again. Parted lips "
+     "(AU25) and a smaller jaw drop, as in laughing or smiling speech, are not flagged.",
      "{AU27: Mama made a map.}",
      "Let the open mouth end before the bilabial or start after it, open it with a smaller intensity, or "
      "compile with --no-visemes when the mouth is driven elsewhere."},

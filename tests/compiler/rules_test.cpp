@@ -27,7 +27,7 @@ TEST(ExclusiveAus, InOneRawEmblem) {
 
 TEST(ExclusiveAus, SequentialInstancesAreFine) {
   auto c = CompileString("[AU26 dur=0.3s] Open. And now, after a long pause, really much later. [AU27] wide.");
-  EXPECT_EQ(c.Codes(), "W0511") << c.Text();
+  EXPECT_EQ(c.Codes(), "") << c.Text();
 }
 
 TEST(ExclusiveAus, DifferentSidesDoNotCollide) {
@@ -89,7 +89,7 @@ TEST(AuSaturation, OverlappingStrongInstancesOfOneAu) {
 
 TEST(UsuallyFollows, NoteWhenThePredecessorIsMissing) {
   auto c = CompileString("[relief] Finally home.");
-  EXPECT_EQ(c.Codes(), "N0507 W0511") << c.Text();
+  EXPECT_EQ(c.Codes(), "N0507") << c.Text();  // Relief's parted lips (AU25) over /m/: not W0511.
   // 'relief' follows 'fear' here; only 'fear' itself lacks its usual predecessor (surprise).
   auto ok = CompileString("[fear dur=0.5s] Oh no. [relief] Finally home.");
   EXPECT_EQ(ok.Count(DiagKind::UsuallyFollows), 1) << ok.Text();

@@ -326,6 +326,12 @@ TEST(SpeechRules, MouthExpressionsThatFightTheSpeechAreFlaggedAtTheEmblem) {
   EXPECT_EQ(open.Codes(), "W0511");
   EXPECT_NE(open.Text().find("over 5 bilabials (/p b m/), the first at"), std::string::npos) << open.Text();
 
+  // The jaw dropped fully over a bilabial is a fight; dropped less, or lips only parted (AU25),
+  // is how laughing or smiling speech looks, and the closure for /m/ shows no fight.
+  EXPECT_EQ(test::CompileString("{AU26: Mama made a map.}\n").Codes(), "W0511");
+  EXPECT_EQ(test::CompileString("{AU26D: Mama made a map.}\n").Codes(), "");
+  EXPECT_EQ(test::CompileString("{AU25: Mama made a map.}\n").Codes(), "");
+  EXPECT_EQ(test::CompileString("{laughter: Mama made a map.}\n").Codes(), "N0507");  // Its usual predecessor.
   EXPECT_EQ(test::CompileString("Well, {AU24: fine}, so it goes.\n{AU26: Oh, how odd.}\n").Codes(), "");
   EXPECT_EQ(test::CompileString("@set speech.visemes off\n{AU27: Mama made a map.}\n").Codes(), "");
 }

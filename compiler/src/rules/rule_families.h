@@ -1,6 +1,7 @@
 // Internal: one function per rule family, each in its own file. Use rules.h from outside.
 #pragma once
 
+#include "mien/compiler/instances.h"
 #include "mien/compiler/rules.h"
 
 namespace mien::rules {
@@ -21,5 +22,9 @@ double LongestInstance(const std::vector<Instance>& instances, const std::vector
 const std::string& NameOf(const Instance& instance);
 // Whether two channel sides can collide (None collides with everything).
 bool SidesMeet(Side a, Side b);
+// The value `inst` gives its channel `c` at time t: the same curve codegen emits.
+inline double ChannelValueAt(const Instance& inst, const ChannelActivation& c, double t) {
+  return EvaluateCurve(ChannelCurve(inst, c), t);
+}
 
 }  // namespace mien::rules

@@ -7,14 +7,6 @@
 #include "rules/rule_families.h"
 
 namespace mien::rules {
-namespace {
-
-// Peak value an instance gives (au, side) at time t: the same curve codegen emits.
-double ValueAt(const Instance& inst, const ChannelActivation& c, double t) {
-  return EvaluateCurve(ChannelCurve(inst, c), t);
-}
-
-}  // namespace
 
 void CheckSaturation(const RuleInput& input, Diagnostics& diagnostics) {
   // Under the max blend (the default) a channel never exceeds its strongest instance, so nothing
@@ -37,7 +29,7 @@ void CheckSaturation(const RuleInput& input, Diagnostics& diagnostics) {
             double sum = 0;
             for (double t : {later.attack_peak, later.relax, earlier.attack_peak, earlier.relax}) {
               if (t < later.start || t > earlier.end) continue;
-              sum = std::max(sum, ValueAt(later, a, t) + ValueAt(earlier, b, t));
+              sum = std::max(sum, ChannelValueAt(later, a, t) + ChannelValueAt(earlier, b, t));
             }
             if (sum <= 1.0 + 1e-9) continue;
             Diagnostic& d = diagnostics.Emit(

@@ -1,8 +1,11 @@
 // The grammar of expressions meets speech: a mouth expression that the visemes must override.
 //   W0510 lips-closed-over-speech: the lips held pressed, tightened or sucked in (AU23, AU24, AU28)
 //         over spoken words: no one speaks with pressed lips, and the speech moves the lips there.
-//   W0511 mouth-open-over-bilabial: the mouth held open (AU25, AU26, AU27) over a /p b m/, where
-//         the lips must close for the speech (docs/visemes.md, "Speech and expressions").
+//   W0511 mouth-open-over-bilabial: the mouth held wide open (AU27, or AU26 at its maximum) over a
+//         /p b m/, where the lips must close for the speech (docs/visemes.md, "Speech and
+//         expressions"). Parted lips (AU25) and a jaw dropped less than fully are how a mouth that
+//         laughs or smiles while it speaks looks: the speech closes it for a bilabial and nobody
+//         sees a fight, so they are not flagged (laughter, relief, happiness_open over dialogue).
 #include <fmt/format.h>
 
 #include "rules/rule_families.h"
@@ -10,13 +13,12 @@
 namespace mien::rules {
 namespace {
 
-// An AU counts as held at a moment from this intensity: a third of the scale, FACS's "marked"
-// level (C), below which a closed or open mouth is a trace a viewer hardly reads.
+// An AU counts as held at a moment from this intensity: between FACS's trace (A, 0.2 on Mien's
+// scale) and slight (B, 0.4), below which a closed or open mouth is a trace a viewer hardly reads.
 constexpr double kHeld = 0.3;
-
-double ValueAt(const Instance& inst, const ChannelActivation& c, double t) {
-  return EvaluateCurve(ChannelCurve(inst, c), t);
-}
+// A jaw drop reads as a mouth held open against the speech only at FACS's maximum (E, 1.0; 0.9
+// and up): a laugh's D-level drop over words is what a laughing speaker's mouth does.
+constexpr double kJawDropHeld = 0.9;
 
 int SpeakerOfWord(const Script& script, size_t word) {
   if (word >= script.word_turn.size()) return -1;
@@ -40,7 +42,7 @@ void CheckClosedOverWords(const RuleInput& input, const Instance& inst, Diagnost
     for (size_t w = 0; w < input.words.size(); ++w) {
       const TimedWord& word = input.words[w];
       if (SpeakerOfWord(input.script, w) != inst.track || word.end > inst.end || word.start < inst.start) continue;
-      const double v = ValueAt(inst, c, 0.5 * (word.start + word.end));
+      const double v = ChannelValueAt(inst, c, 0.5 * (word.start + word.end));
       if (v >= kHeld) held.push_back(w), most = std::max(most, v);
     }
     if (held.size() < 2) continue;  // One word said through a press is an effect; more is a held mouth.
@@ -58,14 +60,15 @@ void CheckClosedOverWords(const RuleInput& input, const Instance& inst, Diagnost
 
 void CheckOpenOverBilabials(const RuleInput& input, const Instance& inst, Diagnostics& diagnostics) {
   for (const ChannelActivation& c : inst.channels) {
-    if (c.au != 25 && c.au != 26 && c.au != 27) continue;
+    if (c.au != 26 && c.au != 27) continue;
+    const double held = c.au == 26 ? kJawDropHeld : kHeld;
     const SpeechForRules::Bilabial* first = nullptr;
     int count = 0;
     double most = 0;
     for (const SpeechForRules::Bilabial& b : input.speech->bilabials) {
       if (b.speaker != inst.track || b.end < inst.start || b.start > inst.end) continue;
-      const double v = ValueAt(inst, c, 0.5 * (b.start + b.end));
-      if (v < kHeld) continue;
+      const double v = ChannelValueAt(inst, c, 0.5 * (b.start + b.end));
+      if (v < held) continue;
       if (!first) first = &b;
       ++count;
       most = std::max(most, v);
