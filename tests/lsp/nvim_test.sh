@@ -6,7 +6,9 @@ set -euo pipefail
 mien=$(realpath "$1") stdlib=$(realpath "$2") root=$(realpath "$3")
 command -v nvim >/dev/null || { echo "nvim is not installed (Debian: neovim)"; exit 77; }
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# Neovim does not wait for `mien lsp` to exit: the server may still be writing its explain pages
+# into $work/cache while the folder is removed, so removal is retried and never decides the result.
+trap 'for _ in 1 2 3 4 5 6; do rm -rf "$work" 2>/dev/null && break; sleep 0.5; done; true' EXIT
 # The scene of tests/lsp/lsp_test.cpp: non-ASCII text and an emoji before the four problems.
 cat >"$work/scene.mien" <<'SCENE'
 ANNA: Café 😀 I was [listening] all ears, [boredom] then bored.
