@@ -292,7 +292,7 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
   result.timeline.timing = speech.source;
   // The speech channels cost frames x (mouth AUs + visemes) to make: a timeline already past its
   // readers' bounds gets none, so that the command refuses it (E0705) before that work, not after.
-  if (visemes && TimelineBoundsProblem(result.timeline).empty()) {
+  if (visemes && options.speech_channels && TimelineBoundsProblem(result.timeline).empty()) {
     // Counted before they are made: a timeline whose speech channels alone take it past the
     // bounds is refused without Coarticulate's frames x tracks x channels (4 s for 1 MB).
     double channels = SpeechChannelCount(script, speech.phones, table, result.timeline);

@@ -28,6 +28,7 @@ class LintCommand : public Command {
     SourceManager sources;
     Diagnostics diagnostics(sources);
     CompileOptions options = ScriptCompileOptions(common_, speech_, project_, timing_);
+    options.speech_channels = false;  // Lint writes no timeline; the rules still see the mouth.
     for (const std::string& rule : rules_) {
       size_t eq = rule.find('=');
       std::string name = rule.substr(0, eq), severity = eq == std::string::npos ? "" : rule.substr(eq + 1);

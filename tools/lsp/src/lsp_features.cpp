@@ -282,6 +282,7 @@ const Document::Analysis& Analyze(Document& doc, const FeatureContext& ctx) {
   options.search = ctx.search;
   options.find_project = true;  // mien.project beside or above the document, as the CLI finds it.
   options.speech = SpeechSource::Text;
+  options.speech_channels = false;  // Diagnostics need the mouth the rules judge, not its channels.
   a->result = CompileText(doc.path, doc.text, options, *a->sources, *a->diagnostics);
   a->file = a->sources->size() > 0 ? 0 : kNoFile;  // CompileText registers the script first.
   doc.analysis = std::move(a);

@@ -26,6 +26,10 @@ struct CompileOptions {
   std::string voice;         // Overrides @set speech.voice; empty: the script's (default en-us).
   int words_per_minute = 0;  // Overrides @set speech.wpm; 0: the script's (default 175).
   bool visemes = true;       // False (--no-visemes) overrides @set speech.visemes: no speech channels.
+  // False: the rules still judge the expressions against the speech's mouth (W0510, W0511), but
+  // no speech channels are made. For callers that write no timeline (lint, the language server):
+  // the channels are most of a compile's work (about 60 of 80 ms for a 10 KB scene).
+  bool speech_channels = true;
 };
 
 struct CompileResult {
