@@ -47,6 +47,11 @@ set(MIEN_SOURCE_STDLIB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/stdlib")
 set(MIEN_SHARED_DATA_DEFAULT "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 
 set(MIEN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+if(MIEN_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # In a unity file every .cpp is an included file to gcc, so a class holding a type from its
+  # .cpp's anonymous namespace (Deformer::Impl's) warns as if a header did it.
+  list(APPEND MIEN_WARNINGS -Wno-subobject-linkage)
+endif()
 
 include(cmake/MienLibrary.cmake)
 # The libraries in dependency order; each links exactly what it includes (docs/architecture.md,

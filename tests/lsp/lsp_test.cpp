@@ -484,6 +484,49 @@ TEST(LspRobustness, ExitWithoutShutdownIsAnErrorAndEndOfInputEndsTheServer) {
   }
 }
 
+// Find references: every use of the entry at the cursor, across the open documents (an emblem
+// names its entry by any of the entry's emblems), the @expression itself when asked for.
+TEST(LspSession, ReferencesAcrossOpenDocuments) {
+  Scene s;
+  Client c;
+  c.Initialize();
+  Open(c, s.uri, "ANNA: Hi [smile] there, [smile] again.\nBEN: [frown] No.\n");
+  const std::string other = "file://" + fs::absolute(s.dir / "other.mien").string();
+  Open(c, other, "CARL: Well [happiness] then.\n");
+  const std::string module = "file://" + fs::absolute(s.dir / "module.mien").string();
+  Open(c, module, "@expression wave {\n  au AU1 A\n}\nDANA: [wave] hello.\n");
+  auto references = [&](const std::string& uri, json position, bool declaration) {
+    json r = c.Response(c.Request("textDocument/references", {{"textDocument", {{"uri", uri}}},
+                                                              {"position", position},
+                                                              {"context", {{"includeDeclaration", declaration}}}}));
+    std::vector<std::string> got;
+    for (const json& l : r["result"]) {
+      const json& a = l["range"]["start"];
+      const json& b = l["range"]["end"];
+      got.push_back(l["uri"].get<std::string>() + " " + std::to_string(a["line"].get<int>()) + ":" +
+                    std::to_string(a["character"].get<int>()) + "-" + std::to_string(b["line"].get<int>()) + ":" +
+                    std::to_string(b["character"].get<int>()));
+    }
+    return got;
+  };
+  std::vector<std::string> smile = references(s.uri, Pos(0, 11), false);
+  std::sort(smile.begin(), smile.end());
+  EXPECT_EQ(smile, (std::vector<std::string>{other + " 0:12-0:21", s.uri + " 0:10-0:15", s.uri + " 0:25-0:30"}));
+  // With the declaration: the entry's @expression in the stdlib, first.
+  std::vector<std::string> with = references(other, Pos(0, 14), true);
+  ASSERT_EQ(with.size(), 4u);
+  std::string emotions = Read(fs::path(MIEN_STDLIB_DIR) / "emotions.mien");
+  size_t at = emotions.find("@expression happiness {");
+  int line = static_cast<int>(std::count(emotions.begin(), emotions.begin() + static_cast<long>(at), '\n'));
+  EXPECT_EQ(with[0], "file://" + fs::canonical(fs::path(MIEN_STDLIB_DIR) / "emotions.mien").string() + " " +
+                         std::to_string(line) + ":12-" + std::to_string(line) + ":21");
+  EXPECT_EQ(references(s.uri, Pos(1, 7), false), (std::vector<std::string>{s.uri + " 1:6-1:11"}));  // frown
+  // From the name of an @expression the document defines, to its uses.
+  EXPECT_EQ(references(module, Pos(0, 13), false), (std::vector<std::string>{module + " 3:7-3:11"}));
+  // Nothing named at the cursor: no references.
+  EXPECT_EQ(references(s.uri, Pos(0, 7), true), std::vector<std::string>{});
+}
+
 TEST(LspSession, SymbolsAndSemanticTokens) {
   Scene s;
   Client c;

@@ -19,12 +19,14 @@ JOBS="${SANITIZE_JOBS:-2}"
 MIEN_EXTRA_PACKAGES="${MIEN_EXTRA_PACKAGES:-} clang libclang-rt-14-dev" source "$ROOT/tools/deps.sh"
 command -v clang++ >/dev/null || { echo "sanitize.sh: clang++ not found (Debian: clang)" >&2; exit 2; }
 echo "== configure ($BUILD)"
-# -O1 and line tables are what AddressSanitizer's documentation asks for (readable reports at
-# useful speed); full debug information would double the link time for no better report. The
-# suite's own files at -O0: under the sanitizers they cost twice the compile time at -O1 and run
-# in a small part of the stage.
+# Line tables only: readable reports, and full debug information would double the link time for
+# no better report. Not -O0 for the suite's own files, though it halves their compile time: the
+# header templates (Eigen, nlohmann::json) a test file instantiates at -O0 can be the copies the
+# linker keeps for the libraries too, and the runtime's fitting tests then took 80-170 s each
+# under ASan and a million-word JSON read timed out (2026-12-17). The suite's files get the
+# default MIEN_TEST_CXX_FLAGS (-O1 with line tables).
 cmake -S "$ROOT/tests/fuzz" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DMIEN_TEST_CXX_FLAGS="-O0 -gline-tables-only" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DMIEN_FUZZ_WITH_TESTS=ON -DMIEN_BUILD_RUNTIME=ON >/dev/null
 echo "== build"
 cmake --build "$BUILD" -j"$JOBS"

@@ -566,6 +566,44 @@ json Definition(Document& doc, const FeatureContext& ctx, Position at) {
   return nullptr;
 }
 
+// ---- find references
+
+namespace {
+
+// An entry's identity across documents, whose dictionaries are loaded apart: where its
+// @expression is (file and offset), or its name when it has no place.
+std::string EntryKey(const SourceManager& sources, const Expression& e) {
+  if (!e.range.valid()) return "name:" + Lower(e.name);
+  return fmt::format("{}:{}", sources.file(e.range.file).path(), e.range.begin);
+}
+
+}  // namespace
+
+json References(Document& doc, const std::vector<Document*>& open, const FeatureContext& ctx, Position at,
+                bool include_declaration) {
+  const size_t offset = doc.Index().ToOffset(at);
+  const Document::Knowledge& k = Know(doc, ctx);
+  const Expression* target = nullptr;
+  if (RefAt hit = FindRef(k.script, offset); hit.ref) target = EntryOf(k.loaded.dictionary, *hit.ref);
+  if (!target) {
+    // The name of an @expression this document defines (a module being edited).
+    for (const Expression& e : k.loaded.dictionary.entries())
+      if (e.range.valid() && e.range.file == k.file && offset >= e.range.begin && offset <= e.range.end) target = &e;
+  }
+  json out = json::array();
+  if (!target) return out;
+  const std::string key = EntryKey(*k.sources, *target);
+  if (include_declaration && target->range.valid()) out.push_back(Location(*k.sources, target->range));
+  for (Document* other : open) {
+    const Document::Knowledge& ok = Know(*other, ctx);
+    for (const EmblemUse& use : ok.script.emblems)
+      for (const ValueToken& ref : use.refs)
+        if (const Expression* e = EntryOf(ok.loaded.dictionary, ref); e && EntryKey(*ok.sources, *e) == key)
+          out.push_back(Location(*ok.sources, ref.range));
+  }
+  return out;
+}
+
 // ---- document symbols
 
 json DocumentSymbols(Document& doc, const FeatureContext& ctx) {

@@ -69,6 +69,11 @@ json PublishDiagnostics(Document& doc, const FeatureContext& ctx);
 json Completion(Document& doc, const FeatureContext& ctx, Position at);
 json Hover(Document& doc, const FeatureContext& ctx, Position at);
 json Definition(Document& doc, const FeatureContext& ctx, Position at);
+// Every use of the dictionary entry at `at` (an emblem, or the name of an @expression that `doc`
+// defines) in the documents of `open`, which holds `doc`; with `include_declaration`, the
+// entry's @expression first. An empty array when nothing at `at` names an entry.
+json References(Document& doc, const std::vector<Document*>& open, const FeatureContext& ctx, Position at,
+                bool include_declaration);
 json DocumentSymbols(Document& doc, const FeatureContext& ctx);
 json SemanticTokens(Document& doc, const FeatureContext& ctx);
 json CodeActions(Document& doc, const FeatureContext& ctx, Position start, Position end);

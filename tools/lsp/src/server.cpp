@@ -170,6 +170,7 @@ struct Server::Impl {
             {"completionProvider", {{"triggerCharacters", {"[", "{", "@", "+", " "}}, {"resolveProvider", false}}},
             {"hoverProvider", true},
             {"definitionProvider", true},
+            {"referencesProvider", true},
             {"documentSymbolProvider", true},
             {"codeActionProvider", {{"codeActionKinds", {"quickfix"}}}},
             {"documentFormattingProvider", true},
@@ -219,6 +220,15 @@ struct Server::Impl {
     if (method == "textDocument/completion") return Completion(Doc(params), ctx, ToPosition(Need(params, "position")));
     if (method == "textDocument/hover") return Hover(Doc(params), ctx, ToPosition(Need(params, "position")));
     if (method == "textDocument/definition") return Definition(Doc(params), ctx, ToPosition(Need(params, "position")));
+    if (method == "textDocument/references") {
+      std::vector<Document*> open;
+      for (auto& [uri, d] : documents) open.push_back(&d);
+      const json* context = params.is_object() && params.contains("context") ? &params["context"] : nullptr;
+      const bool declaration = context && context->is_object() && context->contains("includeDeclaration") &&
+                               (*context)["includeDeclaration"].is_boolean() &&
+                               (*context)["includeDeclaration"].get<bool>();
+      return References(Doc(params), open, ctx, ToPosition(Need(params, "position")), declaration);
+    }
     if (method == "textDocument/documentSymbol") return DocumentSymbols(Doc(params), ctx);
     if (method == "textDocument/semanticTokens/full") return SemanticTokens(Doc(params), ctx);
     if (method == "textDocument/codeAction") {
