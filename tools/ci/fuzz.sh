@@ -92,7 +92,7 @@ run_one() {
   local log="$LOGS/$t.log"
   echo "-- fuzzing $t for ${SECONDS_PER_TARGET}s"
   # Each input has its own budget inside the target (tests/fuzz/targets/fuzz_target.h: CPU time
-  # and memory scaled by its size, 1.66 s and 65 MB for a 4 KB script under the sanitizers).
+  # and memory scaled by its size, 2.41 s and 65 MB for a 4 KB script under the sanitizers).
   # Behind it, far tighter than OSS-Fuzz's 25 s and 2.5 GB: -timeout=5 for a hang the budget
   # cannot see (it measures after the call returns), -malloc_limit_mb=512 for one allocation,
   # -rss_limit_mb for the whole process (the ANTLR DFA cache grows over a long run).

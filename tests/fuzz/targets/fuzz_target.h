@@ -31,9 +31,11 @@ bool RegisterTarget(const char* name, TargetFn fn);
 // ---- per-input budgets (issue 17: OSS-Fuzz's 25 s and 2.5 GB per input would hide a
 // quadratic pass; every input up to 1 MB must take under 2 s and 512 MB in a plain build)
 //
-// CPU time: 0.25 s plus 20 s per MB of input, times kSanitizerSlowdown under libFuzzer's
-// instrumented build (ASan + UBSan + coverage run 5-10x slower than -O2): 1.66 s for a 4 KB
-// script under the sanitizers, 0.3 s in the replay build. Memory (libFuzzer build, through the
+// CPU time: 0.4 s plus 20 s per MB of input, times kSanitizerSlowdown under libFuzzer's
+// instrumented build (ASan + UBSan + coverage run 5-10x slower than -O2): 2.41 s for a 4 KB
+// script under the sanitizers, 0.48 s in the replay build. The fixed part covers what a target does
+for any input: the lsp target starts a server that loads and checks the whole stdlib, 0.26 s under
+the sanitizers' budget unit (a 287-byte input took 1.33 s there against 0.25 s x 5). Memory (libFuzzer build, through the
 // sanitizer allocator's hooks): at most 64 MB plus 256 bytes per input byte live at once (ANTLR
 // keeps about 150 bytes per input byte). tools/ci/fuzz.sh sets -timeout and -rss_limit_mb above
 // these, as a backstop for what the budget cannot see (a hang inside one call).
@@ -55,7 +57,7 @@ constexpr double kSanitizerSlowdown = 1;
 #endif
 
 inline double CpuBudgetSeconds(size_t size) {
-  return (0.25 + 20.0 * static_cast<double>(size) / 1e6) * kSanitizerSlowdown;
+  return (0.4 + 20.0 * static_cast<double>(size) / 1e6) * kSanitizerSlowdown;
 }
 inline size_t MemoryBudgetBytes(size_t size) { return (size_t{64} << 20) + 256 * size; }
 
