@@ -33,10 +33,10 @@ bool RegisterTarget(const char* name, TargetFn fn);
 //
 // CPU time: 0.4 s plus 20 s per MB of input, times kSanitizerSlowdown under libFuzzer's
 // instrumented build (ASan + UBSan + coverage run 5-10x slower than -O2): 2.41 s for a 4 KB
-// script under the sanitizers, 0.48 s in the replay build. The fixed part covers what a target does
-for any input: the lsp target starts a server that loads and checks the whole stdlib, 0.26 s under
-the sanitizers' budget unit (a 287-byte input took 1.33 s there against 0.25 s x 5). Memory (libFuzzer build, through the
-// sanitizer allocator's hooks): at most 64 MB plus 256 bytes per input byte live at once (ANTLR
+// script under the sanitizers, 0.48 s in the replay build. The fixed part covers what a target
+// does for any input: the lsp target starts a server that loads and checks the whole stdlib (a
+// 287-byte input took 1.33 s under the sanitizers, against the old 0.25 s x 5). Memory (libFuzzer
+// build, through the sanitizer allocator's hooks): at most 64 MB plus 256 bytes per input byte live at once (ANTLR
 // keeps about 150 bytes per input byte). tools/ci/fuzz.sh sets -timeout and -rss_limit_mb above
 // these, as a backstop for what the budget cannot see (a hang inside one call).
 namespace mien::fuzz {
