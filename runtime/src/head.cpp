@@ -91,7 +91,17 @@ std::optional<Head> ParseHead(const std::string& bytes, std::string& error) {
   if (std::memcmp(bytes.data(), kHeadMagic, 8) != 0) return fail("not a mien head asset (magic \"MIENHEAD\" missing)");
   Cursor c{reinterpret_cast<const unsigned char*>(bytes.data()) + 8};
   const uint32_t version = c.U32();
-  if (version != kHeadFormatVersion) return fail("version " + std::to_string(version) + ", this build reads version 1");
+  if (version == kHeadPackedVersion) {
+    std::optional<std::string> inner = UnpackHeadBytes(bytes, error);
+    if (!inner) return std::nullopt;
+    // The packed form holds a version-1 file, never another packed one.
+    if (inner->size() >= 12 &&
+        Cursor{reinterpret_cast<const unsigned char*>(inner->data()) + 8}.U32() != kHeadFormatVersion)
+      return fail("a packed asset must hold a version-1 asset");
+    return ParseHead(*inner, error);
+  }
+  if (version != kHeadFormatVersion)
+    return fail("version " + std::to_string(version) + ", this build reads versions 1 and 2");
   const uint32_t V = c.U32(), T = c.U32(), F = c.U32(), C = c.U32(), S = c.U32(), K = c.U32(), N = c.U32(),
                  width = c.U32();
   const float mm_per_unit = c.F32();

@@ -1,5 +1,5 @@
-// The packed head asset: it reproduces the ICT OBJ data within float16 precision, its parts are
-// what the data README says, and damaged files are refused with a clear message.
+// The packed head asset (version 2 holding a version-1 file): it reproduces the ICT OBJ data within float16 precision,
+// its parts are what the data README says, and damaged files are refused with a clear message.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -122,10 +122,36 @@ std::string Refusal(std::string bytes) {
   return error;
 }
 
-TEST(HeadAsset, RefusesDamagedFiles) {
-  const std::string good = AssetBytes();
-  ASSERT_EQ(good.size(), 2795763u);
+// The committed asset is the packed form (version 2) of a version-1 file of 2,795,763 bytes.
+TEST(HeadAsset, PackedFormHoldsTheVersionOneFileExactly) {
+  const std::string packed = AssetBytes();
   std::string error;
+  const std::optional<std::string> inner = UnpackHeadBytes(packed, error);
+  ASSERT_TRUE(inner) << error;
+  EXPECT_EQ(inner->size(), 2795763u);
+  EXPECT_LT(packed.size(), 1'600'000u);      // Measured 1,488,887 (zlib 1.2.13); the point is < 2 MB.
+  EXPECT_EQ(PackHeadBytes(*inner), packed);  // pack_head's output, byte for byte.
+  const std::optional<Head> a = ParseHead(packed, error), b = ParseHead(*inner, error);
+  ASSERT_TRUE(a && b) << error;
+  EXPECT_EQ(a->mesh.vertices, b->mesh.vertices);
+  ASSERT_EQ(a->shapes.size(), b->shapes.size());
+  for (size_t s = 0; s < a->shapes.size(); ++s) {
+    EXPECT_EQ(a->shapes[s].indices, b->shapes[s].indices) << a->shapes[s].name;
+    EXPECT_EQ(a->shapes[s].deltas, b->shapes[s].deltas) << a->shapes[s].name;
+  }
+  // Any odd or even length survives the planes.
+  for (const std::string& bytes : {std::string(), std::string("M"), std::string("MIENHEAD and more")}) {
+    std::optional<std::string> back = UnpackHeadBytes(PackHeadBytes(bytes), error);
+    ASSERT_TRUE(back) << error;
+    EXPECT_EQ(*back, bytes);
+  }
+}
+
+TEST(HeadAsset, RefusesDamagedFiles) {
+  const std::string packed = AssetBytes();
+  std::string error;
+  const std::string good = UnpackHeadBytes(packed, error).value_or("");
+  ASSERT_EQ(good.size(), 2795763u) << error;
   ASSERT_TRUE(ParseHead(good, error)) << error;
 
   EXPECT_EQ(Refusal(good.substr(0, 10)), "head asset: truncated header");
@@ -133,8 +159,8 @@ TEST(HeadAsset, RefusesDamagedFiles) {
   bad[0] = 'X';
   EXPECT_EQ(Refusal(bad), "head asset: not a mien head asset (magic \"MIENHEAD\" missing)");
   bad = good;
-  bad[8] = 2;
-  EXPECT_EQ(Refusal(bad), "head asset: version 2, this build reads version 1");
+  bad[8] = 3;
+  EXPECT_EQ(Refusal(bad), "head asset: version 3, this build reads versions 1 and 2");
   bad = good;
   bad[15] = 0x7f;  // Vertex count 2^31 + ...: refused before any allocation.
   EXPECT_EQ(Refusal(bad), "head asset: vertex count 2130733151 out of range");
@@ -145,6 +171,34 @@ TEST(HeadAsset, RefusesDamagedFiles) {
   EXPECT_EQ(Refusal(bad), "head asset: CRC mismatch (file damaged)");
   EXPECT_EQ(LoadHead("/nonexistent/head.mhead", error), std::nullopt);
   EXPECT_EQ(error, "head asset: cannot open /nonexistent/head.mhead");
+
+  // The packed form: its sizes and CRC before anything is inflated, then the stream itself.
+  EXPECT_EQ(Refusal(packed.substr(0, 22)), "head asset: truncated header");
+  EXPECT_EQ(Refusal(packed.substr(0, packed.size() - 1)),
+            "head asset: size 1488886 bytes, the header's packed size needs 1488887");
+  auto with_u32 = [](std::string bytes, size_t at, uint32_t x) {
+    for (int k = 0; k < 4; ++k) bytes[at + static_cast<size_t>(k)] = static_cast<char>((x >> (8 * k)) & 0xffu);
+    return bytes;
+  };
+  // Over the bound, or more than deflate can reach from the stream's size: refused unallocated.
+  EXPECT_EQ(Refusal(with_u32(packed, 12, (1u << 30) + 1)),
+            "head asset: unpacked size 1073741825 bytes is out of range");
+  const std::string tiny = PackHeadBytes("MIENHEAD");  // Too short for ParseHead: unpacked directly.
+  EXPECT_FALSE(UnpackHeadBytes(with_u32(tiny, 12, 1'000'000), error));
+  EXPECT_EQ(error, "head asset: unpacked size 1000000 bytes is out of range");
+  bad = packed;
+  bad[packed.size() / 2] ^= 1;
+  EXPECT_EQ(Refusal(bad), "head asset: CRC mismatch (file damaged)");
+  // A size that is a lie within the bound, with the CRC made to match: the stream's end decides.
+  auto recrc = [&](std::string bytes) {
+    return with_u32(bytes, bytes.size() - 4, Crc32(bytes.data(), bytes.size() - 4));
+  };
+  EXPECT_EQ(Refusal(recrc(with_u32(packed, 12, 2795764))),
+            "head asset: the packed stream does not inflate to exactly 2795764 bytes");
+  EXPECT_EQ(Refusal(recrc(with_u32(packed, 12, 2795762))),
+            "head asset: the packed stream does not inflate to exactly 2795762 bytes");
+  // A packed file inside a packed file is refused, not unpacked again.
+  EXPECT_EQ(Refusal(PackHeadBytes(packed)), "head asset: a packed asset must hold a version-1 asset");
 }
 
 TEST(HeadAsset, FitRigidRecoversAMotion) {

@@ -232,13 +232,15 @@ int main(int argc, char** argv) {
   for (const Packed& s : shapes)
     for (uint16_t h : s.deltas) PutU16(out, h);
   PutU32(out, mien::runtime::Crc32(out.data(), out.size()));
+  const size_t unpacked_size = out.size();
+  out = mien::runtime::PackHeadBytes(out);
 
   std::ofstream file(argv[2], std::ios::binary | std::ios::trunc);
   if (!file || !file.write(out.data(), static_cast<std::streamsize>(out.size())) || !file.flush())
     Die(std::string("cannot write ") + argv[2]);
   std::printf(
-      "pack_head: %zu vertices, %zu faces, %zu shapes, %zu moving vertex entries, %zu bytes; "
+      "pack_head: %zu vertices, %zu faces, %zu shapes, %zu moving vertex entries, %zu bytes packed from %zu; "
       "worst float16 error %.3g of the delta length\n",
-      V, F, shapes.size(), total, out.size(), worst_relative);
+      V, F, shapes.size(), total, out.size(), unpacked_size, worst_relative);
   return 0;
 }

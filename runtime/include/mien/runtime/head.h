@@ -19,6 +19,13 @@ namespace mien::runtime {
 constexpr char kHeadMagic[8] = {'M', 'I', 'E', 'N', 'H', 'E', 'A', 'D'};
 constexpr uint32_t kHeadFormatVersion = 1;
 constexpr size_t kHeadHeaderBytes = 48;
+// Version 2, the form the built-in head is stored in: a version-1 file whose bytes are split into
+// even and odd planes and deflated, behind a 20-byte header (magic, version, unpacked size, packed
+// size) and a CRC-32 (runtime/head/README.md, "Packed form").
+constexpr uint32_t kHeadPackedVersion = 2;
+constexpr size_t kHeadPackedHeaderBytes = 20;
+// The largest version-1 file a version-2 file may unpack to (the bound LoadHead puts on files).
+constexpr uint32_t kHeadMaxUnpackedBytes = 1u << 30;
 // Limits checked against the header before anything is allocated.
 constexpr uint32_t kHeadMaxVertices = 5'000'000;
 constexpr uint32_t kHeadMaxShapes = 1024;
@@ -124,10 +131,19 @@ struct Head {
   std::vector<int> PartVertices(HeadPart part) const;
 };
 
-// Decodes an asset from its bytes. Checks the magic, version, every count against the limits and
-// the byte size (before allocating), the CRC, index ranges and order; on failure returns nullopt
-// with `error` saying what is wrong ("head asset: ...").
+// Decodes an asset from its bytes, either version. Checks the magic, version, every count against
+// the limits and the byte size (before allocating), the CRC, index ranges and order; on failure
+// returns nullopt with `error` saying what is wrong ("head asset: ...").
 std::optional<Head> ParseHead(const std::string& bytes, std::string& error);
+
+// A version-1 file's bytes as the version-2 (packed) file holding them; depends only on the bytes
+// and zlib's level-9 output.
+std::string PackHeadBytes(const std::string& v1);
+
+// The version-1 file inside a version-2 file, or nullopt with `error`: the sizes, the unpacked
+// size's bound and the CRC are checked before anything is inflated, and the stream must inflate
+// to exactly the size it claims.
+std::optional<std::string> UnpackHeadBytes(const std::string& v2, std::string& error);
 
 // Reads the file at `path` and parses it; a missing or unreadable file is an error too.
 std::optional<Head> LoadHead(const std::string& path, std::string& error);
