@@ -11,7 +11,7 @@ add_test(NAME format.corpus.generate
           ${MIEN_FORMAT_CORPUS} --count 150)
 set_tests_properties(format.corpus.generate PROPERTIES FIXTURES_SETUP format_corpus)
 gtest_discover_tests(format_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "MIEN_FORMAT_CORPUS_DIR=${MIEN_FORMAT_CORPUS}" FIXTURES_REQUIRED format_corpus)
+  PROPERTIES ENVIRONMENT "MIEN_FORMAT_CORPUS_DIR=${MIEN_FORMAT_CORPUS}" FIXTURES_REQUIRED format_corpus COST 40)
 
 add_test(NAME format.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fmt_cli_test.sh $<TARGET_FILE:mien>
   ${PROJECT_SOURCE_DIR})

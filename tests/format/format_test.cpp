@@ -155,7 +155,7 @@ TEST(FormatCorpus, LintCorpusScriptsKeepTheirMeaning) {
   if (!dir) GTEST_SKIP() << "MIEN_FORMAT_CORPUS_DIR is not set (run through ctest)";
   std::vector<fs::path> files = MienFiles(dir);
   ASSERT_GE(files.size(), 50u) << dir;
-  for (const fs::path& p : files) CheckFile(p.string(), test::Slurp(p));
+  for (const fs::path& p : test::SanitizerSample(files)) CheckFile(p.string(), test::Slurp(p));
 }
 
 // ---- the rules, one by one

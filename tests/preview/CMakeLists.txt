@@ -13,7 +13,9 @@ add_test(NAME preview_page
 set_tests_properties(preview_assemble preview_page PROPERTIES
   SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node)
 set_tests_properties(preview_assemble PROPERTIES TIMEOUT 60)
-set_tests_properties(preview_page PROPERTIES TIMEOUT 900)
+# COST: the Chromium tests hold one lock and take two minutes between them, so they start first
+# under `ctest -j` while the other core runs the rest (ctest has no timings on a clean tree).
+set_tests_properties(preview_page PROPERTIES TIMEOUT 900 COST 100)
 
 if(MIEN_BUILD_RUNTIME)
   # The bundle writer and the page assembly in C++ (mien_preview).
@@ -42,6 +44,6 @@ if(MIEN_BUILD_RUNTIME)
     add_test(NAME preview_${_name}
       COMMAND sh ${_run} ${MIEN_PREVIEW_NODE_DIR} --browser ${CMAKE_CURRENT_SOURCE_DIR}/${_script}.test.mjs)
     set_tests_properties(preview_${_name} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK mien_preview_node
-      TIMEOUT 900 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
+      TIMEOUT 900 COST 90 ENVIRONMENT "MIEN_BIN=$<TARGET_FILE:mien>")
   endforeach()
 endif()

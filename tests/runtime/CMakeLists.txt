@@ -29,7 +29,10 @@ gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60)
 add_executable(runtime_fit_agreement_tests fit_agreement_test.cpp)
 target_link_libraries(runtime_fit_agreement_tests PRIVATE mien_runtime GTest::gtest GTest::gtest_main)
 target_compile_definitions(runtime_fit_agreement_tests PRIVATE MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}")
-gtest_discover_tests(runtime_fit_agreement_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+target_include_directories(runtime_fit_agreement_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/sanitizer.h
+# COST: the slowest tests start first under `ctest -j`, so none of them is left running alone at
+# the end of a stage (tools/ci/sanitize.sh; ctest has no timings of its own on a clean tree).
+gtest_discover_tests(runtime_fit_agreement_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 100)
 
 # The default head as a viewer sees it: every stdlib entry and common pairs (docs/default-face.md,
 # "Tests"); about a minute, so it is its own executable.
@@ -37,7 +40,7 @@ add_executable(runtime_head_tests head_parts_test.cpp)
 target_link_libraries(runtime_head_tests PRIVATE mien_runtime mien_dictionary GTest::gtest GTest::gtest_main)
 target_compile_definitions(runtime_head_tests PRIVATE
   MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}" MIEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(runtime_head_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+gtest_discover_tests(runtime_head_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST 80)
 
 # head_stills OUT_DIR: positions for the stills in docs/images/head (rendered by head_stills.mjs).
 add_executable(head_stills head_stills.cpp)
@@ -49,10 +52,10 @@ target_link_libraries(runtime_validation_tests PRIVATE mien_runtime GTest::gtest
 target_compile_definitions(runtime_validation_tests PRIVATE
   MIEN_SHARED_DATA_DEFAULT="${MIEN_SHARED_DATA_DEFAULT}")
 add_test(NAME runtime_ict_validation COMMAND runtime_validation_tests)
-set_tests_properties(runtime_ict_validation PROPERTIES LABELS validation TIMEOUT 300)
+set_tests_properties(runtime_ict_validation PROPERTIES LABELS validation TIMEOUT 300 COST 80)
 
 # Speech on the default head (issue 18): a compiled sentence's lips on the ICT mesh, by the path
 # of `mien render`; it compiles scripts, so it links the test support (the compiler).
 add_executable(runtime_speech_face_tests speech_face_test.cpp)
 target_link_libraries(runtime_speech_face_tests PRIVATE mien_runtime mien_test_support GTest::gtest GTest::gtest_main)
-gtest_discover_tests(runtime_speech_face_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(runtime_speech_face_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 50)

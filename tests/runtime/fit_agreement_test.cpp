@@ -21,6 +21,7 @@
 #include "mien/runtime/forms.h"
 #include "mien/runtime/model_io.h"
 #include "mien/runtime/validate.h"
+#include "support/sanitizer.h"
 #include "test_util.h"
 
 namespace mien::runtime {
@@ -121,6 +122,7 @@ TEST(FitAgreement, EveryIctShape) {
     specs.push_back(spec);
   }
   ASSERT_EQ(specs.size(), 41u);
+  specs = test::SanitizerSample(specs, 4);  // Each shape is the same code under the sanitizers.
   SourceManager sources;
   Diagnostics diagnostics(sources);
   AuInputs inputs;
@@ -165,6 +167,7 @@ TEST(FitAgreement, EveryMakeHumanUnitBilateralIncluded) {
   }
   ASSERT_EQ(specs.size(), 34u);
   EXPECT_EQ(bilateral, 16);
+  specs = test::SanitizerSample(specs, 4);
   SourceManager sources;
   Diagnostics diagnostics(sources);
   AuInputs inputs;

@@ -78,13 +78,16 @@ class Scene {
       if (iris && (p == HeadPart::EyeballLeft || p == HeadPart::EyeballRight)) eyes_[p].push_back(f);
     }
     // Points that could end up inside a tooth or an eyeball: the skin near them (lips, lids).
+    // The centres are fitted once: a sphere fit per skin vertex made this the test's whole cost.
+    std::map<HeadPart, Eigen::Vector3d> centre;
+    for (HeadPart eye : {HeadPart::EyeballLeft, HeadPart::EyeballRight}) centre[eye] = EyeballCentre(head_, eye);
     for (int i = 0; i < X.rows(); ++i) {
       const HeadPart p = face_.parts[static_cast<size_t>(i)];
       if (p == HeadPart::Skin) {
         const Eigen::Vector3d v = X.row(i).transpose();
         if (v.y() > -7 && v.y() < 0.5 && v.z() > 5) lip_points_.push_back(i);
         for (HeadPart eye : {HeadPart::EyeballLeft, HeadPart::EyeballRight})
-          if ((v - EyeballCentre(head_, eye)).norm() < 2.0) lid_points_[eye].push_back(i);
+          if ((v - centre[eye]).norm() < 2.0) lid_points_[eye].push_back(i);
       }
     }
     // Each ICT shape alone at weight 1: its flips and stretch (the baseline of every case), and

@@ -13,22 +13,9 @@
 #include <string>
 #include <system_error>
 
-namespace mien::test {
+#include "support/sanitizer.h"
 
-// True in a build with AddressSanitizer (tools/ci/sanitize.sh). It reserves terabytes of address
-// space at start, so a child under `ulimit -v` cannot even start, and it makes CPU-bound work
-// several times slower, so CPU-time bounds of the plain build do not apply to it.
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr bool kUnderAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-inline constexpr bool kUnderAddressSanitizer = true;
-#else
-inline constexpr bool kUnderAddressSanitizer = false;
-#endif
-#else
-inline constexpr bool kUnderAddressSanitizer = false;
-#endif
+namespace mien::test {
 
 // The file's bytes; empty if it cannot be read.
 inline std::string Slurp(const std::filesystem::path& path) {

@@ -35,7 +35,9 @@ cmake --build "$BUILD" -j"$JOBS"
 # accident. strict_string_checks and detect_stack_use_after_return cost little and catch more.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-# The editor and preview tests run node and Chromium, not our C++: once (tools/test.sh) is enough.
-ctest_args=(--output-on-failure -j"$JOBS" -E "^(editors\.|preview_)")
+# Tests that run no C++ of ours run once, in tools/test.sh: the editor and preview tests (node and
+# Chromium), clang-format, the layering check (Python) and the CMake package test (it installs and
+# builds a consumer; nothing of it runs under a sanitizer).
+ctest_args=(--output-on-failure -j"$JOBS" -E "^(editors\.|preview_|clang_format$|layering|cmake_package$)")
 echo "== ctest"
 ctest --test-dir "$BUILD" "${ctest_args[@]}" "$@"
