@@ -10,6 +10,7 @@ MIEN_PACKAGES=(
   googletest libgtest-dev libbenchmark-dev
   zlib1g-dev                          # reads the gzip-compressed face shapes
   libxml2-dev                         # Greta face libraries (XML) and BML checks
+  libtinygltf-dev                     # glTF 2.0 / GLB reading and writing (tinygltf 2.7, header only)
   python3-scipy                       # benchmark baseline (scipy's Nelder-Mead)
   python3-pandas                      # FACSvatar's CSV reader, repeated by tests/interop (read_like_facsvatar.py)
   libespeak-ng-dev                    # offline speech timing and WAV (pulls espeak-ng-data)

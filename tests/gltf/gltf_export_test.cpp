@@ -99,7 +99,8 @@ std::vector<float> Floats(const Document& d, int accessor) {
   EXPECT_EQ(a["componentType"], 5126);
   EXPECT_EQ(view["byteLength"].get<size_t>(), count * 4);
   std::vector<float> out(count);
-  std::memcpy(out.data(), d.bin.data() + view["byteOffset"].get<size_t>(), count * 4);
+  // byteOffset 0 is the default, which tinygltf leaves out.
+  std::memcpy(out.data(), d.bin.data() + view.value("byteOffset", size_t{0}), count * 4);
   return out;
 }
 
@@ -191,6 +192,24 @@ TEST(GltfExportTest, AnimationIsKeyframeMajorAtTheTimelineFps) {
   EXPECT_FLOAT_EQ(weights[5 * 3 + 2], 0.5f);
 }
 
+TEST(GltfExportTest, TheAnimationIsNamedAfterTheScriptNotItsPath) {
+  for (const char* source :
+       {"small.mien", "/home/someone/secret/small.mien", "C:\\Users\\someone\\small.mien", "../scripts/small.mien"}) {
+    Timeline timeline = SmallTimeline();
+    timeline.source = source;
+    std::string bytes, error;
+    ASSERT_TRUE(ExportGltf(timeline, Face().mesh, Face().model, {}, bytes, error)) << error;
+    EXPECT_EQ(json::parse(bytes)["animations"][0]["name"], "small.mien") << source;
+    EXPECT_EQ(bytes.find("someone"), std::string::npos) << source;
+    EXPECT_EQ(bytes.find("scripts"), std::string::npos) << source;
+  }
+  Timeline unnamed = SmallTimeline();
+  unnamed.source.clear();
+  std::string bytes, error;
+  ASSERT_TRUE(ExportGltf(unnamed, Face().mesh, Face().model, {}, bytes, error)) << error;
+  EXPECT_EQ(json::parse(bytes)["animations"][0]["name"], "timeline");
+}
+
 TEST(GltfExportTest, UnsampledTimelineExportsTheSameWeights) {
   Timeline sampled = SmallTimeline();
   Timeline raw = sampled;
@@ -221,7 +240,7 @@ TEST(GltfExportTest, GlbHeaderChunksAndAlignment) {
   size_t byte_length = doc["buffers"][0]["byteLength"].get<size_t>();
   EXPECT_LE(byte_length, bin_length);
   EXPECT_GT(byte_length + 4, bin_length);  // At most 3 bytes of padding.
-  for (const json& view : doc["bufferViews"]) EXPECT_EQ(view["byteOffset"].get<size_t>() % 4, 0u);
+  for (const json& view : doc["bufferViews"]) EXPECT_EQ(view.value("byteOffset", size_t{0}) % 4, 0u);
   // Same document as the text form apart from the buffer's URI.
   std::string text;
   ASSERT_TRUE(ExportGltf(SmallTimeline(), Face().mesh, Face().model, {}, text, error));

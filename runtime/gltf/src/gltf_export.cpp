@@ -1,5 +1,5 @@
-// glTF 2.0 writer over nlohmann-json: one buffer, one mesh with a morph target per driven AU unit,
-// one LINEAR "weights" animation sampled at the timeline's fps (docs/gltf.md).
+// glTF 2.0 export over tinygltf: one buffer, one mesh with a morph target per driven AU unit, one
+// LINEAR "weights" animation sampled at the timeline's fps (docs/gltf.md).
 #include "mien/gltf/gltf_export.h"
 
 #include "mien/runtime/animate.h"
@@ -13,136 +13,15 @@
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
 
 #include "mien/runtime/forms.h"
+#include "gltf_model.h"
 
 namespace mien::runtime {
 namespace {
 
-using nlohmann::json;
-
-constexpr int kFloat = 5126;
-constexpr int kUnsignedShort = 5123;
-constexpr int kUnsignedInt = 5125;
-constexpr int kArrayBuffer = 34962;
-constexpr int kElementArrayBuffer = 34963;
-constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
-constexpr uint32_t kChunkJson = 0x4E4F534A;
-constexpr uint32_t kChunkBin = 0x004E4942;
-
-// Accumulates the binary buffer and the bufferView/accessor arrays that point into it.
-class BufferBuilder {
- public:
-  // Appends float VEC3 data (#n by 3, row-major) with exact float min/max; returns the accessor index.
-  int AddVec3(const std::vector<float>& xyz, int target) {
-    std::vector<double> lo(3, std::numeric_limits<double>::infinity());
-    std::vector<double> hi(3, -std::numeric_limits<double>::infinity());
-    for (size_t i = 0; i < xyz.size(); ++i) {
-      lo[i % 3] = std::min<double>(lo[i % 3], xyz[i]);
-      hi[i % 3] = std::max<double>(hi[i % 3], xyz[i]);
-    }
-    int view = AddView(xyz.data(), xyz.size() * sizeof(float), target);
-    return AddAccessor(view, kFloat, xyz.size() / 3, "VEC3", lo, hi);
-  }
-
-  // Appends float SCALAR data; `with_bounds` adds min/max (required on animation inputs).
-  int AddScalars(const std::vector<float>& values, bool with_bounds) {
-    int view = AddView(values.data(), values.size() * sizeof(float), -1);
-    if (!with_bounds) return AddAccessor(view, kFloat, values.size(), "SCALAR", {}, {});
-    auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    return AddAccessor(view, kFloat, values.size(), "SCALAR", {*lo}, {*hi});
-  }
-
-  // Appends triangle indices in the narrowest type that holds `vertex_count - 1`.
-  int AddIndices(const std::vector<uint32_t>& indices, int vertex_count) {
-    auto [lo, hi] = std::minmax_element(indices.begin(), indices.end());
-    if (vertex_count <= 65536) {
-      std::vector<uint16_t> narrow(indices.begin(), indices.end());
-      int view = AddView(narrow.data(), narrow.size() * sizeof(uint16_t), kElementArrayBuffer);
-      return AddAccessor(view, kUnsignedShort, indices.size(), "SCALAR", {double(*lo)}, {double(*hi)});
-    }
-    int view = AddView(indices.data(), indices.size() * sizeof(uint32_t), kElementArrayBuffer);
-    return AddAccessor(view, kUnsignedInt, indices.size(), "SCALAR", {double(*lo)}, {double(*hi)});
-  }
-
-  const std::string& data() const { return data_; }
-  json& views() { return views_; }
-  json& accessors() { return accessors_; }
-
- private:
-  int AddView(const void* bytes, size_t size, int target) {
-    // Every view starts on a 4-byte boundary so float and uint32 accessors are aligned.
-    data_.resize((data_.size() + 3) & ~size_t(3), '\0');
-    json view = {{"buffer", 0}, {"byteOffset", data_.size()}, {"byteLength", size}};
-    if (target >= 0) view["target"] = target;
-    data_.append(static_cast<const char*>(bytes), size);
-    views_.push_back(view);
-    return int(views_.size()) - 1;
-  }
-
-  int AddAccessor(int view, int component, size_t count, const char* type, const std::vector<double>& lo,
-                  const std::vector<double>& hi) {
-    json accessor = {{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}};
-    if (!lo.empty()) {
-      accessor["min"] = lo;
-      accessor["max"] = hi;
-    }
-    accessors_.push_back(accessor);
-    return int(accessors_.size()) - 1;
-  }
-
-  std::string data_;
-  json views_ = json::array();
-  json accessors_ = json::array();
-};
-
-std::string Base64(const std::string& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8 | uint8_t(bytes[i + 2]);
-    for (int shift = 18; shift >= 0; shift -= 6) out += kAlphabet[(n >> shift) & 63];
-  }
-  if (i + 1 == bytes.size()) {
-    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16;
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == bytes.size()) {
-    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8;
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += kAlphabet[(n >> 6) & 63];
-    out += '=';
-  }
-  return out;
-}
-
-void AppendU32(std::string& out, uint32_t v) {
-  char b[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF), char((v >> 24) & 0xFF)};
-  out.append(b, 4);
-}
-
-// GLB container: 12-byte header, JSON chunk padded with spaces, BIN chunk padded with zeros.
-std::string PackGlb(std::string json_text, std::string bin) {
-  json_text.resize((json_text.size() + 3) & ~size_t(3), ' ');
-  bin.resize((bin.size() + 3) & ~size_t(3), '\0');
-  std::string out;
-  uint32_t total = 12 + 8 + uint32_t(json_text.size()) + 8 + uint32_t(bin.size());
-  AppendU32(out, kGlbMagic);
-  AppendU32(out, 2);
-  AppendU32(out, total);
-  AppendU32(out, uint32_t(json_text.size()));
-  AppendU32(out, kChunkJson);
-  out += json_text;
-  AppendU32(out, uint32_t(bin.size()));
-  AppendU32(out, kChunkBin);
-  out += bin;
-  return out;
-}
+using gltf_internal::BufferBuilder;
 
 // Area-weighted vertex normals of the neutral mesh; vertices on no face (or only on degenerate
 // faces) get +z, the face's forward direction, because NORMAL must be unit length everywhere.
@@ -206,8 +85,6 @@ bool CheckMesh(const Mesh& mesh, const AuModel& model, std::string& error) {
   return true;
 }
 
-// The channel's value at frame `i`: its stored sample when the timeline was sampled, otherwise
-// evaluated from the curves, so an unsampled timeline exports the same animation.
 }  // namespace
 
 bool ExportGltf(const Timeline& input, const Mesh& mesh, const AuModel& model, const GltfOptions& options,
@@ -231,12 +108,18 @@ bool ExportGltf(const Timeline& input, const Mesh& mesh, const AuModel& model, c
   const double scale = mesh.mm_per_unit / 1000.0;
   const Eigen::Index vertex_count = mesh.vertices.rows();
 
-  BufferBuilder buffer;
+  tinygltf::Model document;
+  document.asset.version = "2.0";
+  document.asset.generator = "Mien 0.1.0 (mien_gltf)";
+  BufferBuilder buffer(document, 0);
   std::vector<float> positions(size_t(vertex_count) * 3);
   for (Eigen::Index i = 0; i < vertex_count; ++i)
     for (int c = 0; c < 3; ++c) positions[size_t(i) * 3 + c] = float(mesh.vertices(i, c) * scale);
-  json attributes = {{"POSITION", buffer.AddVec3(positions, kArrayBuffer)},
-                     {"NORMAL", buffer.AddVec3(VertexNormals(mesh.vertices, mesh.faces), kArrayBuffer)}};
+  tinygltf::Primitive primitive;
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  primitive.attributes["POSITION"] = buffer.AddVec3(positions, TINYGLTF_TARGET_ARRAY_BUFFER);
+  primitive.attributes["NORMAL"] =
+      buffer.AddVec3(VertexNormals(mesh.vertices, mesh.faces), TINYGLTF_TARGET_ARRAY_BUFFER);
 
   // Morph targets: one per unit the track drives (the binding of mien/runtime/animate.h, as
   // `mien render` moves the model), in the order of the channels that drive them; a channel with
@@ -245,8 +128,7 @@ bool ExportGltf(const Timeline& input, const Mesh& mesh, const AuModel& model, c
   for (const AuUnit& unit : model.units_list) units.push_back(&unit);
   UnitDrive drive(model, units, track);
   const std::vector<size_t> driven = drive.DrivenInChannelOrder();
-  json targets = json::array();
-  json target_names = json::array();
+  tinygltf::Value::Array target_names;
   for (size_t u : driven) {
     const AuUnit& unit = *units[u];
     // A sampled unit carries its own displacement (and screw), the paper's forms are evaluated.
@@ -258,33 +140,33 @@ bool ExportGltf(const Timeline& input, const Mesh& mesh, const AuModel& model, c
     std::vector<float> xyz(size_t(vertex_count) * 3);
     for (Eigen::Index i = 0; i < vertex_count; ++i)
       for (int c = 0; c < 3; ++c) xyz[size_t(i) * 3 + c] = float(field(i, c) * scale);
-    targets.push_back({{"POSITION", buffer.AddVec3(xyz, kArrayBuffer)}});
-    target_names.push_back(UnitName(unit));
+    primitive.targets.push_back({{"POSITION", buffer.AddVec3(xyz, TINYGLTF_TARGET_ARRAY_BUFFER)}});
+    target_names.emplace_back(UnitName(unit));
   }
 
   std::vector<uint32_t> indices;
   for (const auto& face : mesh.faces)
     for (size_t k = 1; k + 1 < face.size(); ++k)
       for (int corner : {face[0], face[k], face[k + 1]}) indices.push_back(uint32_t(corner));
-  int index_accessor = buffer.AddIndices(indices, int(vertex_count));
+  primitive.indices = buffer.AddIndices(indices, vertex_count);
 
-  json primitive = {{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}};
-  json gltf_mesh = {{"name", "face"}};
-  if (!targets.empty()) {
-    primitive["targets"] = targets;
-    gltf_mesh["weights"] = std::vector<double>(targets.size(), 0.0);
-    gltf_mesh["extras"] = {{"targetNames", target_names}};
+  tinygltf::Mesh gltf_mesh;
+  gltf_mesh.name = "face";
+  if (!primitive.targets.empty()) {
+    gltf_mesh.weights.assign(primitive.targets.size(), 0.0);
+    gltf_mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(target_names)}});
   }
-  gltf_mesh["primitives"] = json::array({primitive});
+  gltf_mesh.primitives.push_back(std::move(primitive));
+  document.meshes.push_back(std::move(gltf_mesh));
 
-  std::string node_name = track.speaker.empty() ? std::string("face") : track.speaker;
-  json document = {
-      {"asset", {{"version", "2.0"}, {"generator", "Mien 0.1.0 (mien_gltf)"}}},
-      {"scene", 0},
-      {"scenes", json::array({{{"nodes", json::array({0})}}})},
-      {"nodes", json::array({{{"name", node_name}, {"mesh", 0}}})},
-      {"meshes", json::array({gltf_mesh})},
-  };
+  tinygltf::Node node;
+  node.name = track.speaker.empty() ? std::string("face") : track.speaker;
+  node.mesh = 0;
+  document.nodes.push_back(std::move(node));
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  document.scenes.push_back(std::move(scene));
+  document.defaultScene = 0;
 
   // A weights channel needs targets; with none the file is a still mesh.
   if (!driven.empty()) {
@@ -308,30 +190,30 @@ bool ExportGltf(const Timeline& input, const Mesh& mesh, const AuModel& model, c
         weights.push_back(float(value));
       }
     }
-    int input = buffer.AddScalars(times, true);
-    int output = buffer.AddScalars(weights, false);
-    document["animations"] = json::array({{
-        {"name", timeline.source.empty() ? "timeline" : timeline.source.substr(timeline.source.rfind('/') + 1)},
-        {"samplers", json::array({{{"input", input}, {"output", output}, {"interpolation", "LINEAR"}}})},
-        {"channels", json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}})},
-    }});
+    tinygltf::AnimationSampler sampler;
+    sampler.input = buffer.AddScalars(times, true);
+    sampler.output = buffer.AddScalars(weights, false);
+    sampler.interpolation = "LINEAR";
+    tinygltf::AnimationChannel channel;
+    channel.sampler = 0;
+    channel.target_node = 0;
+    channel.target_path = "weights";
+    tinygltf::Animation animation;
+    animation.name = gltf_internal::AnimationName(timeline.source);
+    animation.samplers.push_back(std::move(sampler));
+    animation.channels.push_back(std::move(channel));
+    document.animations.push_back(std::move(animation));
   }
 
-  document["accessors"] = buffer.accessors();
-  document["bufferViews"] = buffer.views();
-  json gltf_buffer = {{"byteLength", buffer.data().size()}};
-  if (!options.binary) gltf_buffer["uri"] = "data:application/octet-stream;base64," + Base64(buffer.data());
-  document["buffers"] = json::array({gltf_buffer});
-
-  if (options.binary) {
-    if (buffer.data().size() > std::numeric_limits<uint32_t>::max() / 2) {
-      error = "glTF export: the buffer is too large for a .glb (4 GiB limit)";
-      return false;
-    }
-    bytes = PackGlb(document.dump(), buffer.data());
-  } else {
-    bytes = document.dump(1);
-    bytes += '\n';
+  if (options.binary && document.buffers[0].data.size() > std::numeric_limits<uint32_t>::max() / 2) {
+    error = "glTF export: the buffer is too large for a .glb (4 GiB limit)";
+    return false;
+  }
+  std::string write_error;
+  if (!gltf_internal::WriteModel(document, options.binary, bytes, write_error)) {
+    error = "glTF export: " + write_error;
+    bytes.clear();
+    return false;
   }
   return true;
 }
