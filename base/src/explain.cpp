@@ -148,6 +148,63 @@ const Explanation kExplanations[] = {
      "mien export talk.json --format arkit -o w.csv   # a track with [turn_left] (AU51)",
      "Choose a format that carries the channel, add a mapping row (--mapping), or pass --strict to make "
      "a dropped channel an error."},
+    {DiagKind::RigUnreadable,
+     "`mien export --rig FILE` reads the user's glTF 2.0 (.gltf) or GLB (.glb) file with tinygltf and "
+     "writes it back with one more animation. A file tinygltf cannot parse, or whose indices point "
+     "nowhere (a node's mesh, a child, a morph target accessor, a buffer view past its buffer), would "
+     "give an animation of the wrong objects or none, so it is refused with the reader's reason.",
+     "mien export talk.json --format glb --rig avatar.glb -o animated.glb   # avatar.glb truncated",
+     "Check the file with the Khronos glTF validator and export it again from the modelling tool."},
+    {DiagKind::RigTooLarge,
+     "Every count of the --rig file is bounded (docs/limits.md, 'glTF rigs'): its bytes before it is "
+     "parsed, then its nodes, meshes, morph targets and accessors before any of them is used, and the "
+     "new animation's keyframes x targets before any is made, so a hostile or runaway file costs "
+     "bounded time and memory.",
+     "mien export talk.json --format glb --rig city.glb -o animated.glb   # a 600 MB scene",
+     "Export only the avatar (the face and head meshes and their skeleton) from the modelling tool."},
+    {DiagKind::RigNothingToAnimate,
+     "The --rig export animates the file's own morph targets that carry ARKit blendshape names "
+     "(jawOpen, mouthSmileLeft, ...; any case, with a prefix such as 'ARKit_' or 'blendShape1.') "
+     "through stdlib/arkit_mapping.csv, and the head joint for the head AUs 51-56. When no channel of "
+     "the track reaches either, the animation would be empty.",
+     "mien export talk.json --format glb --rig robot.glb -o animated.glb   # targets named Key 1, Key 2",
+     "Rename the morph targets to ARKit names in the modelling tool (or in mesh.extras.targetNames), "
+     "or add mapping rows to your own --mapping file."},
+    {DiagKind::RigHeadNotFound,
+     "--rig-head NODE names the joint the head AUs 51-56 turn; it must be a node of the file, matched "
+     "by its exact name, and one that an animation can rotate (a node given by a matrix with shear "
+     "cannot be written as translation, rotation and scale).",
+     "mien export talk.json --format glb --rig avatar.glb --rig-head Skull -o animated.glb",
+     "Give the node's exact name (the warning W0720 lists the head AUs that found no joint), or leave "
+     "--rig-head out to use the node named head or neck."},
+    {DiagKind::RigUnsupported,
+     "The --rig export keeps everything in the file but adds an animation. The glTF library it writes "
+     "with (tinygltf 2.7) does not keep extensions on accessors, buffer views, buffers, samplers, "
+     "skins or animation samplers (EXT_meshopt_compression is one), and images are carried as the "
+     "bytes they are, which needs a data URI of a type it knows. Rather than write a file that lost "
+     "them, the export refuses it and names the object.",
+     "mien export talk.json --format glb --rig avatar_meshopt.glb -o animated.glb",
+     "Decompress the file first (gltf-transform copy in.glb out.glb, or export it again without "
+     "meshopt compression), then export onto it."},
+    {DiagKind::RigChannelsUnmatched,
+     "A channel reaches the rig when a mapping row takes its AU to an ARKit shape the file has as a "
+     "morph target, or when it is a head AU (51-56) and the file has a head joint. The others would "
+     "vanish from the animation without a trace, so the export names them with the shapes they "
+     "lacked. AU57/58 (head forward and back) are translations, which a rotation cannot show.",
+     "mien export talk.json --format glb --rig avatar.glb -o animated.glb   # avatar lacks mouthSmileLeft",
+     "Add the missing morph targets to the avatar, or pass --strict to make a missing channel an error."},
+    {DiagKind::RigTargetsUnmatched,
+     "Avatars often carry morph targets beyond ARKit's 52 (visemes, corrective shapes, clothing). "
+     "The export leaves them at their rest weight; it names them so that a target whose name only "
+     "looks different (a typo, an unknown prefix) can be renamed and animated.",
+     "mien export talk.json --format glb --rig avatar.glb -o animated.glb   # targets viseme_aa, Blink",
+     "Rename the target to its ARKit name if it is one, or pass --strict to make it an error."},
+    {DiagKind::RigHeadAmbiguous,
+     "Without --rig-head, the head AUs turn the node named head (or, failing that, neck), ignoring "
+     "case and any prefix ending in ':', '_', '.' or '|' (mixamorig:Head, J_Bip_C_Head). When several "
+     "nodes fit, the first in the file's node order is used, which may be the wrong one.",
+     "mien export talk.json --format glb --rig two_avatars.glb -o animated.glb",
+     "Name the joint with --rig-head NODE."},
     {DiagKind::OutputClobbersInput,
      "Every output is written to a temporary file and renamed over its target, so an output that is "
      "also an input of the same run (mien compile s.mien -o s.mien, a --wav or --depfile equal to -o) "

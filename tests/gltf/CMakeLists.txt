@@ -3,7 +3,7 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
-add_executable(gltf_tests gltf_export_test.cpp)
+add_executable(gltf_tests gltf_export_test.cpp gltf_rig_test.cpp)
 target_link_libraries(gltf_tests PRIVATE mien_gltf nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gltf_tests DISCOVERY_TIMEOUT 60)
 
@@ -38,3 +38,30 @@ add_test(NAME gltf_validate_exports
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_exports.sh $<TARGET_FILE:mien> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/exports "${MIEN_NODE_EXECUTABLE}" "${MIEN_GLTF_VALIDATOR_DIR}")
 set_tests_properties(gltf_validate_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The real consumer: three.js's GLTFLoader in Node (the copy the build installs for the preview,
+# tools/preview: MIEN_PREVIEW_NODE_DIR) loads the plain export of samples/hello.mien and the --rig
+# export of an avatar the test builds, and plays their clips through an AnimationMixer
+# (three_consumer.mjs); the rig outputs then go through the Khronos validator. Skipped (77) without
+# node or the npm install.
+foreach(_mode plain rig)
+  if(MIEN_NODE_EXECUTABLE)
+    add_test(NAME gltf_three_${_mode}
+      COMMAND ${MIEN_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/three_consumer.mjs ${_mode} $<TARGET_FILE:mien>
+              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/three_${_mode} ${MIEN_PREVIEW_NODE_DIR})
+  else()
+    add_test(NAME gltf_three_${_mode}
+      COMMAND sh -c "echo 'SKIP: node is not installed (three.js GLTFLoader runs on node)'; exit 77")
+  endif()
+  set_tests_properties(gltf_three_${_mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
+set_tests_properties(gltf_three_rig PROPERTIES FIXTURES_SETUP gltf_rig_outputs)
+if(MIEN_NODE_EXECUTABLE)
+  add_test(NAME gltf_validate_rig
+    COMMAND ${MIEN_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.js ${MIEN_GLTF_VALIDATOR_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/three_rig/animated.glb ${CMAKE_CURRENT_BINARY_DIR}/three_rig/animated.gltf)
+else()
+  add_test(NAME gltf_validate_rig
+    COMMAND sh -c "echo 'SKIP: node is not installed (the Khronos glTF validator runs on node)'; exit 77")
+endif()
+set_tests_properties(gltf_validate_rig PROPERTIES FIXTURES_REQUIRED gltf_rig_outputs SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -24,7 +24,7 @@ LAYERS = {
     "mien_compiler":   ("compiler", ["mien_dictionary", "mien_timing", "mien_syntax", "mien_timeline", "mien_base"]),
     "mien_interop":    ("interop", ["mien_timeline", "mien_base"]),
     "mien_runtime":    ("runtime", ["mien_timeline", "mien_base"]),
-    "mien_gltf":       ("runtime/gltf", ["mien_runtime", "mien_timeline", "mien_base"]),
+    "mien_gltf":       ("runtime/gltf", ["mien_runtime", "mien_interop", "mien_timeline", "mien_base"]),
     "mien_preview":    ("runtime/preview", ["mien_runtime", "mien_timeline", "mien_base"]),
     "mien_lsp":        ("tools/lsp", ["mien_compiler", "mien_dictionary", "mien_timing", "mien_syntax", "mien_format",
                                       "mien_timeline", "mien_base"]),

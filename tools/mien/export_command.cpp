@@ -1,6 +1,7 @@
 // `mien export TIMELINE.json --format openface|bml|arkit|livelink|gltf|glb -o OUT`: a timeline in
-// the formats other tools read (docs/interop.md); `mien export --list-formats` prints every format
-// mien reads and writes (interop/include/mien/interop/formats.def).
+// the formats other tools read (docs/interop.md); with `--rig FILE`, gltf/glb animate the user's own
+// glTF rig instead of the built-in face; `mien export --list-formats` prints every format mien
+// reads and writes (interop/include/mien/interop/formats.def).
 #include <filesystem>
 #include <iostream>
 
@@ -18,6 +19,7 @@
 #ifdef MIEN_WITH_RUNTIME
 #include "mien/runtime/animate.h"
 #include "mien/gltf/gltf_export.h"
+#include "mien/gltf/gltf_rig.h"
 #endif
 
 namespace mien::cli {
@@ -72,6 +74,9 @@ class ExportCommand : public Command {
     app.add_flag("--no-lexemes", no_lexemes_, "bml: always write faceFacs, never faceLexeme");
     app.add_option("--mesh", mesh_, "gltf/glb: mesh (OBJ; default: the built-in face)");
     app.add_option("--model", model_, "gltf/glb: AU model (JSON from mien fit; default: the built-in face's)");
+    app.add_option("--rig", rig_,
+                   "gltf/glb: your own glTF/GLB avatar, written with one more animation of its ARKit targets");
+    app.add_option("--rig-head", rig_head_, "gltf/glb with --rig: the node the head AUs turn (default: head or neck)");
     common_.Register(app, false);
     app.add_option("--stdlib", common_.stdlib_dir, "Folder holding arkit_mapping.csv (default: the installed stdlib)");
     app.add_flag("--strict", strict_, "A channel the format cannot express is an error, not a warning");
@@ -80,7 +85,10 @@ class ExportCommand : public Command {
   int Run() override {
     SourceManager sources;
     Diagnostics diagnostics(sources);
-    if (strict_) diagnostics.policy().SetSeverity(DiagKind::ExportChannelDropped, Severity::Error);
+    if (strict_)
+      for (DiagKind kind :
+           {DiagKind::ExportChannelDropped, DiagKind::RigChannelsUnmatched, DiagKind::RigTargetsUnmatched})
+        diagnostics.policy().SetSeverity(kind, Severity::Error);
     sources_ = &sources;
     int code = Export(sources, diagnostics);
     PrintDiagnostics(diagnostics, common_);
@@ -89,6 +97,12 @@ class ExportCommand : public Command {
 
  private:
   int Export(SourceManager& sources, Diagnostics& diagnostics) {
+    if ((!rig_.empty() && format_ != "gltf" && format_ != "glb") || (!rig_head_.empty() && rig_.empty())) {
+      diagnostics.EmitForPath(DiagKind::ExportBadOption, input_,
+                              rig_.empty() ? std::string("--rig-head needs --rig (the glTF file whose joint it names)")
+                                           : fmt::format("--rig needs --format gltf or glb, not {}", format_));
+      return kExitUsage;
+    }
     std::optional<FileId> file = ReadInputFile(input_, sources, diagnostics);
     if (!file) return kExitInputError;
     Timeline timeline;
@@ -177,6 +191,7 @@ class ExportCommand : public Command {
 
   int ExportGltf(const Timeline& timeline, int track, SourceManager& sources, Diagnostics& diagnostics) {
 #ifdef MIEN_WITH_RUNTIME
+    if (!rig_.empty()) return ExportRig(timeline, track, sources, diagnostics);
     std::optional<runtime::Face> face = runtime::LoadFace(model_, mesh_, sources, diagnostics);
     if (!face) return kExitInputError;
     std::vector<const runtime::AuUnit*> units;
@@ -202,6 +217,47 @@ class ExportCommand : public Command {
 #endif
   }
 
+#ifdef MIEN_WITH_RUNTIME
+  // --rig: the timeline as a new animation of the user's own glTF file (docs/interop.md).
+  int ExportRig(const Timeline& timeline, int track, SourceManager& sources, Diagnostics& diagnostics) {
+    if (!mesh_.empty() || !model_.empty()) {
+      diagnostics.EmitForPath(DiagKind::ExportBadOption, input_,
+                              "--rig animates the rig's own morph targets; --mesh and --model belong to the export "
+                              "of the built-in face");
+      return kExitUsage;
+    }
+    // Before the work: the output may not replace the rig (or any other input).
+    std::vector<std::string> inputs = SourcePaths(*sources_);
+    inputs.insert(inputs.end(), {input_, mapping_, rig_});
+    if (output_ != "-" && !CheckOutputs({{ "-o", output_ }}, inputs, diagnostics)) return kExitInputError;
+    std::optional<interop::ArkitMapping> mapping = LoadMapping(mapping_, common_.stdlib_dir, sources, diagnostics);
+    if (!mapping) return kExitInputError;
+    runtime::RigOptions options;
+    options.binary = format_ == "glb";
+    options.track = track;
+    options.head_node = rig_head_;
+    options.rig_path = rig_;
+    options.output_path = output_;
+    std::string bytes;
+    ReadError read = ReadFileLimited(rig_, bytes, options.limits.max_file_bytes);
+    if (read == ReadError::TooLarge) {
+      diagnostics.EmitForPath(DiagKind::RigTooLarge, rig_,
+                              fmt::format("the file is larger than the limit of {} bytes ({} MiB)",
+                                          options.limits.max_file_bytes, options.limits.max_file_bytes >> 20));
+      return kExitInputError;
+    }
+    if (read != ReadError::None) {
+      diagnostics.EmitForPath(DiagKind::FileNotReadable, rig_, ReadErrorText(read, options.limits.max_file_bytes));
+      return kExitInputError;
+    }
+    runtime::RigResult result = runtime::AnimateRig(timeline, bytes, *mapping, options);
+    for (const runtime::RigMessage& message : result.messages)
+      diagnostics.EmitForPath(message.kind, rig_, message.message);
+    if (!result.ok || diagnostics.has_errors()) return kExitInputError;
+    return Write(output_, result.bytes, diagnostics);
+  }
+#endif
+
   // Names the channels of track `track` that the format leaves out (ExportChannelDropped, an error
   // with --strict); false when that made it an error, so nothing is written.
   bool ReportUnmapped(const std::vector<std::string>& channels, int track, Diagnostics& diagnostics) {
@@ -223,7 +279,7 @@ class ExportCommand : public Command {
     }
     // No output replaces the timeline, the mapping, the mesh or the model it was made from.
     std::vector<std::string> inputs = SourcePaths(*sources_);
-    inputs.insert(inputs.end(), {input_, mapping_, mesh_, model_});
+    inputs.insert(inputs.end(), {input_, mapping_, mesh_, model_, rig_});
     if (!CheckOutputs({{"-o", path}}, inputs, diagnostics)) return kExitInputError;
     if (!WriteFileAtomically(path, text, error)) {
       diagnostics.EmitForPath(DiagKind::OutputNotWritable, path, error);
@@ -232,7 +288,7 @@ class ExportCommand : public Command {
     return kExitOk;
   }
 
-  std::string input_, format_, output_, track_, mapping_, mesh_, model_;
+  std::string input_, format_, output_, track_, mapping_, mesh_, model_, rig_, rig_head_;
   const SourceManager* sources_ = nullptr;  // The run's, for the inputs Write must not replace.
   int fps_ = 60;
   double threshold_ = 0.2;
