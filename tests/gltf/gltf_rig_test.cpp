@@ -6,6 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -490,6 +494,54 @@ TEST(RigExport, BadFilesAreRefusedWithTheReason) {
   bad = rig;
   bad["buffers"][0]["uri"] = "missing.bin";
   EXPECT_FALSE(refused(bad.dump(), DiagKind::RigUnreadable).empty());
+}
+
+TEST(RigExport, ImagesAndExternalBuffersAreCarriedThrough) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("mien_rig_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "avatar" / "textures");
+  fs::create_directories(dir / "out");
+  json rig = MakeRig(kNames);
+  // The buffer in a .bin beside the .gltf, and three images: an external file in a subfolder
+  // (with a space in its name), a PNG in a data URI, one in a buffer view.
+  std::string uri = rig["buffers"][0]["uri"];
+  std::string bin = DecodeBase64(uri.substr(uri.find(',') + 1));
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "not really a picture";
+  const size_t png_at = bin.size();
+  bin += png;
+  while (bin.size() % 4) bin += '\0';
+  rig["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", png_at}, {"byteLength", png.size()}});
+  rig["buffers"][0] = {{"byteLength", bin.size()}, {"uri", "avatar.bin"}};
+  rig["images"] = {{{"uri", "textures/skin%20albedo.png"}},
+                   {{"uri", "data:image/png;base64," + Base64(png)}},
+                   {{"bufferView", rig["bufferViews"].size() - 1}, {"mimeType", "image/png"}}};
+  std::ofstream(dir / "avatar" / "avatar.bin", std::ios::binary) << bin;
+  RigOptions options;
+  options.rig_path = (dir / "avatar" / "avatar.gltf").string();
+  options.output_path = (dir / "out" / "animated.gltf").string();
+  RigResult result = AnimateRig(SmallTimeline(), rig.dump(), Mapping(), options);
+  ASSERT_TRUE(result.ok) << Messages(result);
+  json doc = json::parse(result.bytes);
+  // The external texture is found from the output's folder; the other two keep their bytes.
+  EXPECT_EQ(doc["images"][0]["uri"], "../avatar/textures/skin%20albedo.png");
+  EXPECT_EQ(doc["images"][1]["uri"], rig["images"][1]["uri"]);
+  EXPECT_EQ(doc["images"][2], rig["images"][2]);
+  // The .bin is inlined whole, the animation's data after it.
+  std::string out_uri = doc["buffers"][0]["uri"];
+  EXPECT_EQ(out_uri.rfind("data:application/octet-stream;base64,", 0), 0u);
+  EXPECT_EQ(DecodeBase64(out_uri.substr(out_uri.find(',') + 1)).substr(0, bin.size()), bin);
+  // Written into the rig's own folder, the URI is as it was.
+  options.output_path = (dir / "avatar" / "animated.gltf").string();
+  result = AnimateRig(SmallTimeline(), rig.dump(), Mapping(), options);
+  ASSERT_TRUE(result.ok) << Messages(result);
+  EXPECT_EQ(json::parse(result.bytes)["images"][0]["uri"], "textures/skin%20albedo.png");
+  // External buffers count against their own limit.
+  options.limits.max_external_bytes = 16;
+  result = AnimateRig(SmallTimeline(), rig.dump(), Mapping(), options);
+  EXPECT_FALSE(result.ok);
+  ASSERT_NE(Find(result, DiagKind::RigTooLarge), nullptr) << Messages(result);
+  fs::remove_all(dir);
 }
 
 TEST(RigExport, AnOverlongAnimationIsRefusedBeforeItIsMade) {

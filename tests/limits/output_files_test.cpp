@@ -54,6 +54,11 @@ class Outputs : public ::testing::Test {
                               fs::perms::others_read | fs::perms::others_exec);
     Spit(dir_ / "s.mien", "ANNA: Hello [smile] there, {sad: my old} friend.\n");
     ASSERT_EQ(Mien("compile " + Q("s.mien") + " -o " + Q("t.json") + " --speech text --no-wav").exit_code, 0);
+    // A rig for `export --rig`: a triangle with ARKit-named morph targets under Armature > Neck > Head
+    // (the rig of tests/golden/commands/rig.test).
+    Spit(
+        dir_ / "rig.gltf",
+        R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,3]}],"nodes":[{"name":"Armature","children":[1]},{"name":"Neck","translation":[0,1.5,0],"children":[2]},{"name":"Head","translation":[0,0.1,0]},{"name":"Face","mesh":0}],"meshes":[{"name":"Face","primitives":[{"attributes":{"POSITION":0},"targets":[{"POSITION":1},{"POSITION":2},{"POSITION":3},{"POSITION":4}]}],"weights":[0,0,0,0],"extras":{"targetNames":["jawOpen","mouthSmileLeft","MouthSmileRight","viseme_aa"]}}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.009999999776482582]},{"bufferView":2,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.019999999552965164]},{"bufferView":3,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.029999999329447746]},{"bufferView":4,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.03999999910593033]}],"bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":36},{"buffer":0,"byteOffset":72,"byteLength":36},{"buffer":0,"byteOffset":108,"byteLength":36},{"buffer":0,"byteOffset":144,"byteLength":36}],"buffers":[{"byteLength":180,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAK1yM8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAK16M8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAACPwvU8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAK1yM9AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"}]})");
     WriteGrid(dir_ / "neutral.obj", 0.0);
     WriteGrid(dir_ / "au12.obj", 0.2);
   }
@@ -103,6 +108,10 @@ class Outputs : public ::testing::Test {
          "greta", "@module"},
         {"export gltf", "export t.json --format gltf -o {OUT} --stdlib " + stdlib, "runtime", "\"asset\""},
         {"export glb", "export t.json --format glb -o {OUT} --stdlib " + stdlib, "runtime", "glTF"},
+        {"export gltf --rig", "export t.json --format gltf --rig rig.gltf -o {OUT} --stdlib " + stdlib, "runtime",
+         "\"s.mien\""},
+        {"export glb --rig", "export t.json --format glb --rig rig.gltf -o {OUT} --stdlib " + stdlib, "runtime",
+         "glTF"},
         {"render --pc2", "render t.json --pc2 {OUT} --no-wav", "runtime", "POINTCACHE2"},
         {"fit -o", "fit --neutral neutral.obj --target 12=au12.obj --points all --refine none -o {OUT}", "runtime",
          "\"units\""},
@@ -367,6 +376,7 @@ TEST_F(Outputs, ExportDiffGretaAndDictOutputsNeverReplaceTheirInputs) {
 #endif
 #ifdef MIEN_LIMITS_WITH_RUNTIME
   clashes.push_back({"export t.json --format glb -o t.json --stdlib " + stdlib, "t.json"});
+  clashes.push_back({"export t.json --format gltf --rig rig.gltf -o rig.gltf --stdlib " + stdlib, "rig.gltf"});
   // Refused before a browser is started: these run as quickly without Chromium.
   clashes.push_back({"dict sheet -m mod.mien -o mod.mien --stdlib " + stdlib, "mod.mien"});
   clashes.push_back({"dict show wave -m mod.mien --still mod.mien --stdlib " + stdlib, "mod.mien"});

@@ -67,7 +67,7 @@ class ExportCommand : public Command {
         ->check(CLI::IsMember({30, 60}))
         ->capture_default_str();
     app.add_option("--mapping", mapping_,
-                   "arkit/livelink: AU -> ARKit mapping CSV (default: STDLIB/arkit_mapping.csv)");
+                   "arkit/livelink/--rig: AU -> ARKit mapping CSV (default: STDLIB/arkit_mapping.csv)");
     app.add_option("--presence-threshold", threshold_, "openface: AUxx_c is 1 at values >= this")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
