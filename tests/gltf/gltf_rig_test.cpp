@@ -446,6 +446,10 @@ TEST(RigExport, BadFilesAreRefusedWithTheReason) {
             "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error while parsing value - "
             "invalid literal; last read: 'no'");
   EXPECT_EQ(refused("glTF\x02", DiagKind::RigUnreadable), "the GLB file is 5 bytes, shorter than its 20-byte header");
+  // The parser quotes the bytes it read: outside ASCII they are escaped, so the message is UTF-8.
+  EXPECT_EQ(refused("{\"asset\":\xB8}", DiagKind::RigUnreadable),
+            "the glTF JSON is malformed at byte 10: [json.exception.parse_error.101] parse error at line 1, column 10: "
+            "syntax error while parsing value - invalid literal; last read: '\"asset\":\\xB8'");
   RigOptions glb_options;
   glb_options.binary = true;
   std::string glb = Animate(MakeRig(kNames), glb_options).result.bytes;

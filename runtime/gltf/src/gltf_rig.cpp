@@ -41,6 +41,14 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// nlohmann's parse errors quote the bytes last read, which may be any bytes of the file: those
+// outside ASCII are written as \xNN so that the message stays valid UTF-8.
+std::string EscapeBytes(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) out += c < 0x80 ? std::string(1, char(c)) : fmt::format("\\x{:02X}", c);
+  return out;
+}
+
 std::string MiB(size_t bytes) { return fmt::format("{} MiB", bytes >> 20); }
 
 // What one load of the rig collects: its messages and whether an error is among them.
@@ -443,9 +451,9 @@ RigResult AnimateRig(const Timeline& input, const std::string& file_bytes, const
                      fmt::format("the glTF JSON is nested deeper than {} levels (the limit)", limits.max_json_depth));
       else
         report.Error(DiagKind::RigUnreadable,
-                     dom_error.byte
-                         ? fmt::format("the glTF JSON is malformed at byte {}: {}", dom_error.byte, dom_error.message)
-                         : fmt::format("the glTF JSON is malformed: {}", dom_error.message));
+                     dom_error.byte ? fmt::format("the glTF JSON is malformed at byte {}: {}", dom_error.byte,
+                                                  EscapeBytes(dom_error.message))
+                                    : fmt::format("the glTF JSON is malformed: {}", EscapeBytes(dom_error.message)));
       return finish();
     }
     if (!PreCheck(dom.root(), limits, report)) return finish();
