@@ -548,6 +548,34 @@ TEST(RigExport, ImagesAndExternalBuffersAreCarriedThrough) {
   fs::remove_all(dir);
 }
 
+TEST(RigExport, CamerasWithoutAFarPlaneStayInfinite) {
+  // tinygltf 2.7 writes a missing perspective zfar as 0, which glTF forbids; the writer takes it out.
+  json rig = MakeRig(kNames);
+  rig["cameras"] = {
+      {{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.01}}}},
+      {{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.01}, {"zfar", 100.0}}}},
+      {{"type", "orthographic"}, {"orthographic", {{"xmag", 1.0}, {"ymag", 1.0}, {"znear", 0.0}, {"zfar", 10.0}}}}};
+  rig["nodes"][0]["camera"] = 0;
+  for (bool binary : {false, true}) {
+    RigOptions options;
+    options.binary = binary;
+    Output o = Animate(rig, options);
+    ASSERT_TRUE(o.result.ok) << Messages(o.result);
+    EXPECT_EQ(o.doc["cameras"], rig["cameras"]) << binary;
+    EXPECT_EQ(o.doc["animations"].size(), 2u);
+    if (binary) {
+      uint32_t total, json_length, bin_length;
+      std::memcpy(&total, o.result.bytes.data() + 8, 4);
+      std::memcpy(&json_length, o.result.bytes.data() + 12, 4);
+      std::memcpy(&bin_length, o.result.bytes.data() + 20 + json_length, 4);
+      EXPECT_EQ(total, o.result.bytes.size());
+      EXPECT_EQ(json_length % 4, 0u);
+      EXPECT_EQ(20 + json_length + 8 + bin_length, o.result.bytes.size());
+      EXPECT_EQ(o.result.bytes.substr(20 + json_length + 4, 4), std::string("BIN\0", 4));
+    }
+  }
+}
+
 TEST(RigExport, AnOverlongAnimationIsRefusedBeforeItIsMade) {
   RigOptions options;
   options.limits.max_animation_values = 40;  // 11 frames x (4 weights + 4 rotation) = 88.

@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace mien::runtime::gltf_internal {
 
 BufferBuilder::BufferBuilder(tinygltf::Model& model, int buffer) : model_(model), buffer_(buffer) {
@@ -139,6 +141,31 @@ bool WriteModel(const tinygltf::Model& model, bool binary, std::string& bytes, s
     return false;
   }
   bytes = out.str();
+  // tinygltf 2.7 writes a perspective camera's zfar even when the file had none (an infinite
+  // projection), as 0, which glTF forbids (zfar > znear): it is taken out again.
+  std::vector<size_t> infinite;
+  for (size_t c = 0; c < model.cameras.size(); ++c)
+    if (model.cameras[c].type == "perspective" && !(model.cameras[c].perspective.zfar > 0)) infinite.push_back(c);
+  if (!infinite.empty()) {
+    size_t at = binary ? 20 : 0;
+    size_t length = binary ? (size_t(uint8_t(bytes[12])) | size_t(uint8_t(bytes[13])) << 8 |
+                              size_t(uint8_t(bytes[14])) << 16 | size_t(uint8_t(bytes[15])) << 24)
+                           : bytes.size();
+    nlohmann::json doc = nlohmann::json::parse(bytes.substr(at, length));
+    for (size_t c : infinite) doc["cameras"][c]["perspective"].erase("zfar");
+    std::string text = binary ? doc.dump() : doc.dump(2) + "\n";
+    if (binary) {
+      text.resize((text.size() + 3) & ~size_t(3), ' ');
+      std::string rest = bytes.substr(at + length);
+      uint32_t total = uint32_t(20 + text.size() + rest.size()), chunk = uint32_t(text.size());
+      bytes = bytes.substr(0, 8);
+      for (uint32_t v : {total, chunk})
+        for (int k = 0; k < 4; ++k) bytes += char((v >> (8 * k)) & 0xFF);
+      bytes += "JSON" + text + rest;
+    } else {
+      bytes = text;
+    }
+  }
   if (binary && bytes.size() > std::numeric_limits<uint32_t>::max()) {
     error = "the document is too large for a .glb (4 GiB limit)";
     return false;
