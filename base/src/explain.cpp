@@ -201,8 +201,8 @@ const Explanation kExplanations[] = {
      "Rename the target to its ARKit name if it is one, or pass --strict to make it an error."},
     {DiagKind::RigHeadAmbiguous,
      "Without --rig-head, the head AUs turn the node named head (or, failing that, neck), ignoring "
-     "case and any prefix ending in ':', '_', '.' or '|' (mixamorig:Head, J_Bip_C_Head). When several "
-     "nodes fit, the first in the file's node order is used, which may be the wrong one.",
+     "case and any prefix ending in ':', '_', '.', '|', '-' or a space (mixamorig:Head, J_Bip_C_Head). "
+     "When several nodes fit, the first in the file's node order is used, which may be the wrong one.",
      "mien export talk.json --format glb --rig two_avatars.glb -o animated.glb",
      "Name the joint with --rig-head NODE."},
     {DiagKind::OutputClobbersInput,
