@@ -5,6 +5,7 @@ find_package(GTest REQUIRED)
 
 add_executable(gltf_tests gltf_export_test.cpp gltf_rig_test.cpp)
 target_link_libraries(gltf_tests PRIVATE mien_gltf nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(gltf_tests PRIVATE MIEN_GLTF_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data/gltf")
 gtest_discover_tests(gltf_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gltf_write_samples write_samples.cpp)

@@ -576,6 +576,39 @@ TEST(RigExport, CamerasWithoutAFarPlaneStayInfinite) {
   }
 }
 
+TEST(RigExport, TargetsNamedOnTheirAccessorsAsUnityWritesThem) {
+  // Khronos' AnimatedMorphCube (glTF Tools for Unity, CC0; tests/data/gltf/README.md) names its
+  // targets "thin" and "angle" on their accessors; its .bin is made here at its declared length.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("mien_rig_cube_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(MIEN_GLTF_TEST_DATA) / "AnimatedMorphCube.gltf");
+  json cube = json::parse(in);
+  std::ofstream(dir / "AnimatedMorphCube.bin", std::ios::binary) << std::string(4284, '\0');
+  RigOptions options;
+  options.rig_path = (dir / "AnimatedMorphCube.gltf").string();
+  options.output_path = (dir / "out.gltf").string();
+  RigResult plain = AnimateRig(SmallTimeline(), cube.dump(), Mapping(), options);
+  EXPECT_FALSE(plain.ok);
+  ASSERT_NE(Find(plain, DiagKind::RigTargetsUnmatched), nullptr) << Messages(plain);
+  EXPECT_EQ(Find(plain, DiagKind::RigTargetsUnmatched)->message,
+            "2 morph targets of the rig have no ARKit name and stay at their rest weight: Cube:thin, Cube:angle");
+  ASSERT_NE(Find(plain, DiagKind::RigNothingToAnimate), nullptr);
+  // The same file with ARKit names on those accessors is animated, its own clip kept.
+  for (int a : {3, 4, 5}) cube["accessors"][a]["name"] = "jawOpen";
+  for (int a : {6, 7, 8}) cube["accessors"][a]["name"] = "mouthSmileLeft";
+  RigResult named = AnimateRig(SmallTimeline(), cube.dump(), Mapping(), options);
+  ASSERT_TRUE(named.ok) << Messages(named);
+  json doc = json::parse(named.bytes);
+  ASSERT_EQ(doc["animations"].size(), 2u);
+  EXPECT_EQ(doc["animations"][0]["name"], "Square");
+  EXPECT_EQ(doc["animations"][1]["channels"][0]["target"], json({{"node", 0}, {"path", "weights"}}));
+  EXPECT_EQ(named.matched_targets, 2u);
+  EXPECT_EQ(doc["materials"], cube["materials"]);
+  fs::remove_all(dir);
+}
+
 TEST(RigExport, AnOverlongAnimationIsRefusedBeforeItIsMade) {
   RigOptions options;
   options.limits.max_animation_values = 40;  // 11 frames x (4 weights + 4 rotation) = 88.

@@ -292,8 +292,9 @@ bool PostCheck(const tinygltf::Model& model, std::vector<int>& parent, Report& r
 }
 
 // The names of mesh `mesh`'s morph targets: mesh.extras.targetNames (where Blender, three.js and
-// most exporters put them), else the first primitive's extras.targetNames; "" where none is given.
-std::vector<std::string> TargetNames(const tinygltf::Mesh& mesh, size_t count) {
+// most exporters put them), else the first primitive's extras.targetNames, else the name of each
+// target's POSITION accessor (glTF Tools for Unity names them there); "" where none is given.
+std::vector<std::string> TargetNames(const tinygltf::Model& model, const tinygltf::Mesh& mesh, size_t count) {
   std::vector<std::string> names(count);
   for (const tinygltf::Value* extras : {&mesh.extras, mesh.primitives.empty() ? nullptr : &mesh.primitives[0].extras}) {
     if (!extras || !extras->IsObject() || !extras->Has("targetNames")) continue;
@@ -302,6 +303,12 @@ std::vector<std::string> TargetNames(const tinygltf::Mesh& mesh, size_t count) {
     for (size_t k = 0; k < count && k < list.ArrayLen(); ++k)
       if (list.Get(int(k)).IsString()) names[k] = list.Get(int(k)).Get<std::string>();
     return names;
+  }
+  for (size_t k = 0; k < count; ++k) {
+    const std::map<std::string, int>& target = mesh.primitives[0].targets[k];
+    auto position = target.find("POSITION");
+    if (position != target.end() && position->second >= 0 && size_t(position->second) < model.accessors.size())
+      names[k] = model.accessors[size_t(position->second)].name;
   }
   return names;
 }
@@ -494,7 +501,7 @@ RigResult AnimateRig(const Timeline& input, const std::string& file_bytes, const
   for (size_t m = 0; m < model.meshes.size(); ++m) {
     const tinygltf::Mesh& mesh = model.meshes[m];
     size_t count = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
-    std::vector<std::string> names = TargetNames(mesh, count);
+    std::vector<std::string> names = TargetNames(model, mesh, count);
     for (size_t k = 0; k < count; ++k) {
       int shape = RigTargetShape(names[k]);
       shapes[m].push_back(shape);
