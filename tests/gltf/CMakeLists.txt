@@ -44,7 +44,7 @@ set_tests_properties(gltf_validate_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 # tools/preview: MIEN_PREVIEW_NODE_DIR) loads the plain export of samples/hello.mien and the --rig
 # export of an avatar the test builds, and plays their clips through an AnimationMixer
 # (three_consumer.mjs); the rig outputs then go through the Khronos validator. Skipped (77) without
-# node or the npm install.
+# node or the npm install. The rig outputs must have no warning either (validate.js --strict).
 foreach(_mode plain rig)
   if(MIEN_NODE_EXECUTABLE)
     add_test(NAME gltf_three_${_mode}
@@ -59,7 +59,7 @@ endforeach()
 set_tests_properties(gltf_three_rig PROPERTIES FIXTURES_SETUP gltf_rig_outputs)
 if(MIEN_NODE_EXECUTABLE)
   add_test(NAME gltf_validate_rig
-    COMMAND ${MIEN_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.js ${MIEN_GLTF_VALIDATOR_DIR}
+    COMMAND ${MIEN_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.js --strict ${MIEN_GLTF_VALIDATOR_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/three_rig/animated.glb ${CMAKE_CURRENT_BINARY_DIR}/three_rig/animated.gltf)
 else()
   add_test(NAME gltf_validate_rig

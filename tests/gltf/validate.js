@@ -1,13 +1,15 @@
 #!/usr/bin/env node
-// Runs the Khronos glTF validator on each file: node validate.js VALIDATOR_DIR FILE...
+// Runs the Khronos glTF validator on each file: node validate.js [--strict] VALIDATOR_DIR FILE...
 // VALIDATOR_DIR is the npm prefix holding node_modules/gltf-validator (env MIEN_GLTF_VALIDATOR_DIR
-// overrides it). Prints the issue counts per file; exits 1 if any file has errors, 77 (ctest
-// SKIP_RETURN_CODE) if the validator package is not installed.
+// overrides it). Prints the issue counts per file; exits 1 if any file has errors (with --strict,
+// errors or warnings), 77 (ctest SKIP_RETURN_CODE) if the validator package is not installed.
 'use strict';
 const fs = require('fs');
 const path = require('path');
 
-const [dirArgument, ...files] = process.argv.slice(2);
+const args = process.argv.slice(2);
+const strict = args[0] === '--strict';
+const [dirArgument, ...files] = strict ? args.slice(1) : args;
 const dir = process.env.MIEN_GLTF_VALIDATOR_DIR || dirArgument;
 if (!dir || files.length === 0) {
   console.error('usage: node validate.js VALIDATOR_DIR FILE...');
@@ -34,7 +36,7 @@ async function main() {
       const severity = ['error', 'warning', 'info', 'hint'][message.severity];
       console.log(`  ${severity} ${message.code} ${message.pointer || ''} ${message.message}`);
     }
-    if (issues.numErrors > 0) failed = true;
+    if (issues.numErrors > 0 || (strict && issues.numWarnings > 0)) failed = true;
   }
   process.exit(failed ? 1 : 0);
 }
