@@ -10,8 +10,9 @@
 #    input a fuzzer ever crashed on (tests/fuzz/regressions/<target>/), so findings stay fixed.
 #    A new finding's input goes straight to regressions/ with its fix (docs/robustness.md).
 set(MIEN_FUZZ_TARGETS parse compile dictionary_json module timing timeline_json lsp stdlib_image)
-# The runtime's loaders (built with -DMIEN_BUILD_RUNTIME=ON).
-set(MIEN_FUZZ_RUNTIME_TARGETS obj makehuman_target markers pc2 model)
+# The runtime's loaders (built with -DMIEN_BUILD_RUNTIME=ON), and the glTF rig reader of
+# `mien export --rig` (runtime/gltf).
+set(MIEN_FUZZ_RUNTIME_TARGETS obj makehuman_target markers pc2 model rig)
 
 # Top level when configured on its own; not when the suite it pulls in (MIEN_FUZZ_WITH_TESTS)
 # comes back here through tests/CMakeLists.txt, inside the Mien project, for fuzz_replay.
@@ -57,7 +58,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR AND NOT PROJECT_NAME STREQUA
   if(MIEN_BUILD_RUNTIME)
     foreach(target IN LISTS MIEN_FUZZ_RUNTIME_TARGETS)
       add_executable(${target}_fuzz targets/${target}_fuzz.cpp)
-      target_link_libraries(${target}_fuzz PRIVATE mien_runtime mien_dictionary)  # fuzz_checks.h loads the stdlib
+      target_link_libraries(${target}_fuzz PRIVATE mien_runtime mien_gltf mien_dictionary)  # fuzz_checks.h loads the stdlib
       target_compile_definitions(${target}_fuzz PRIVATE MIEN_FUZZ_STDLIB_DIR="${MIEN_ROOT}/stdlib")
       target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
     endforeach()
@@ -81,7 +82,7 @@ if(MIEN_BUILD_RUNTIME)
   foreach(target IN LISTS MIEN_FUZZ_RUNTIME_TARGETS)
     list(APPEND MIEN_FUZZ_REPLAY_SOURCES ${CMAKE_CURRENT_LIST_DIR}/targets/${target}_fuzz.cpp)
   endforeach()
-  list(APPEND MIEN_FUZZ_REPLAY_LIBS mien_runtime)
+  list(APPEND MIEN_FUZZ_REPLAY_LIBS mien_runtime mien_gltf)
 endif()
 add_executable(fuzz_replay ${MIEN_FUZZ_REPLAY_SOURCES})
 target_include_directories(fuzz_replay PRIVATE ${CMAKE_CURRENT_LIST_DIR}/targets)

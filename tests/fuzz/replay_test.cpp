@@ -66,6 +66,8 @@ std::vector<fs::path> ProjectSeeds(const std::string& target) {
     add(kRoot / "tests" / "golden", {".mien"});
   } else if (target == "timing") {
     add(kRoot / "tests" / "data" / "timing", {});
+  } else if (target == "rig") {
+    add(kRoot / "tests" / "data" / "gltf", {".gltf"});
   }
   return out;
 }

@@ -73,6 +73,8 @@ for t in "${TARGETS[@]}"; do
       seed "$t" $(grep -rl --include='*.json' --exclude-dir=fuzz '"mien-timeline"' "$ROOT/tests" || true) ;;
     obj|markers|pc2|model)
       seed "$t" "$ROOT"/tests/runtime/data/**/* ;;
+    rig)
+      seed "$t" "$ROOT"/tests/data/gltf/*.gltf ;;
   esac
 done
 
