@@ -540,6 +540,20 @@ TEST(RigExport, ImagesAndExternalBuffersAreCarriedThrough) {
   result = AnimateRig(SmallTimeline(), rig.dump(), Mapping(), options);
   ASSERT_TRUE(result.ok) << Messages(result);
   EXPECT_EQ(json::parse(result.bytes)["images"][0]["uri"], "textures/skin%20albedo.png");
+  // Only files in the rig's folder are read: a buffer outside it would be copied into the output.
+  std::ofstream(dir / "secret.bin", std::ios::binary) << bin;
+  for (const char* outside : {"../secret.bin", "textures/../../secret.bin"}) {
+    json escaping = rig;
+    escaping["buffers"][0]["uri"] = outside;
+    RigResult refused = AnimateRig(SmallTimeline(), escaping.dump(), Mapping(), options);
+    EXPECT_FALSE(refused.ok) << outside;
+    ASSERT_NE(Find(refused, DiagKind::RigUnreadable), nullptr) << Messages(refused);
+    EXPECT_NE(Find(refused, DiagKind::RigUnreadable)->message.find("outside the rig's folder"), std::string::npos)
+        << Messages(refused);
+  }
+  json absolute = rig;
+  absolute["buffers"][0]["uri"] = (dir / "secret.bin").string();
+  EXPECT_FALSE(AnimateRig(SmallTimeline(), absolute.dump(), Mapping(), options).ok);
   // External buffers count against their own limit.
   options.limits.max_external_bytes = 16;
   result = AnimateRig(SmallTimeline(), rig.dump(), Mapping(), options);

@@ -207,6 +207,9 @@ struct FileBudget {
   size_t left = 0;
   size_t limit = 0;
   bool exceeded = false;
+  // The rig's folder, canonical: a downloaded .gltf may name any path as a buffer ("/home/me/.ssh/
+  // id_rsa", "../../secret"), which would be copied into the output; only files inside it are read.
+  fs::path root;
 };
 
 bool FileExists(const std::string& path, void*) {
@@ -216,6 +219,13 @@ bool FileExists(const std::string& path, void*) {
 std::string ExpandFilePath(const std::string& path, void*) { return path; }
 bool ReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   FileBudget& budget = *static_cast<FileBudget*>(user);
+  std::error_code ec;
+  fs::path file = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  fs::path inside = file.lexically_relative(budget.root);
+  if (ec || inside.empty() || *inside.begin() == "..") {
+    if (err) *err += fmt::format("it names '{}', which is outside the rig's folder\n", path);
+    return false;
+  }
   std::string bytes;
   ReadError e = ReadFileLimited(path, bytes, budget.left);
   if (e != ReadError::None) {
@@ -470,7 +480,9 @@ RigResult AnimateRig(const Timeline& input, const std::string& file_bytes, const
   tinygltf::Model model;
   {
     tinygltf::TinyGLTF loader;
-    FileBudget budget{limits.max_external_bytes, limits.max_external_bytes, false};
+    std::error_code ec;
+    FileBudget budget{limits.max_external_bytes, limits.max_external_bytes, false, {}};
+    budget.root = fs::weakly_canonical(fs::absolute(fs::path(options.rig_path).parent_path(), ec), ec);
     loader.SetFsCallbacks({&FileExists, &ExpandFilePath, &ReadWholeFile, &WriteWholeFile, &budget});
     loader.SetImageLoader(&gltf_internal::KeepImageBytes, nullptr);
     std::string err, warn;
