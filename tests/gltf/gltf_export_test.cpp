@@ -11,9 +11,13 @@
 #include "mien/runtime/default_face.h"
 #include "mien/runtime/deform.h"
 #include "mien/runtime/forms.h"
+#include "gltf_test_util.h"
 
 namespace mien::runtime {
 namespace {
+
+using gltf_test::DecodeBase64;
+using gltf_test::ReadU32;
 
 using nlohmann::json;
 
@@ -45,34 +49,6 @@ Timeline SmallTimeline() {
 const DefaultFace& Face() {
   static const DefaultFace face = MakeDefaultFace();
   return face;
-}
-
-uint32_t ReadU32(const std::string& bytes, size_t at) {
-  uint32_t v = 0;
-  for (int i = 3; i >= 0; --i) v = v << 8 | uint8_t(bytes[at + size_t(i)]);
-  return v;
-}
-
-std::string DecodeBase64(const std::string& text) {
-  std::string out;
-  uint32_t acc = 0;
-  int bits = 0;
-  for (char c : text) {
-    int v = c >= 'A' && c <= 'Z'   ? c - 'A'
-            : c >= 'a' && c <= 'z' ? c - 'a' + 26
-            : c >= '0' && c <= '9' ? c - '0' + 52
-            : c == '+'             ? 62
-            : c == '/'             ? 63
-                                   : -1;
-    if (v < 0) break;
-    acc = acc << 6 | uint32_t(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += char((acc >> bits) & 0xFF);
-    }
-  }
-  return out;
 }
 
 struct Document {
