@@ -2,7 +2,10 @@
 // KiB and 1 MiB of generated input, timed per size, with the growth exponent (the least-squares
 // slope of log time over log size) printed per reader. The program exits 1 when a slope is above
 // 1.3, so a super-linear regression shows up when someone runs it, and marks a 1 MiB run over the
-// 2 s target. Run: build/bench/size_sweep_bench [FILTER] (docs/performance.md, "Size sweep").
+// 2 s target. Run: build/bench/size_sweep_bench [--sizes=KIB,...] [--keep=DIR] [FILTER]
+// (docs/performance.md, "Size sweep"): --sizes=1024 runs only the 1 MiB inputs (no slope with
+// fewer than two sizes), --keep copies each case's inputs at its largest size to DIR/<case> for a
+// profiler.
 //
 // The commands run as `mien` processes, as a user runs them, and are timed by their CPU time
 // (user + system, from wait4), which a loaded machine disturbs less than the wall clock. Each
@@ -18,6 +21,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -43,7 +47,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr size_t kKiB = 1024;
-const std::vector<size_t> kSizes = {64 * kKiB, 128 * kKiB, 256 * kKiB, 512 * kKiB, 1024 * kKiB};
+std::vector<size_t> kSizes = {64 * kKiB, 128 * kKiB, 256 * kKiB, 512 * kKiB, 1024 * kKiB};
 constexpr double kMaxSlope = 1.3;
 constexpr double kTargetSeconds = 2.0;
 constexpr double kNoiseSeconds = 0.1;
@@ -384,13 +388,17 @@ void Report(Row& row, bool& failed) {
   }
   std::vector<double> net;
   for (double s : row.seconds) net.push_back(std::max(s - row.baseline, 1e-3));
-  double slope = Slope(row.bytes, net);
+  // One size (--sizes) has no slope.
+  const bool sloped = row.bytes.size() >= 2;
+  double slope = sloped ? Slope(row.bytes, net) : 0;
   std::string line = fmt::format("{:<34} {:6.3f}", row.name, row.baseline);
   for (double s : row.seconds) line += fmt::format(" {:7.3f}", s);
-  line += fmt::format("  {:5.2f} {:6.0f}", slope, row.max_rss_kb / 1024.0);
+  line += sloped ? fmt::format("  {:5.2f}", slope) : std::string("      -");
+  line += fmt::format(" {:6.0f}", row.max_rss_kb / 1024.0);
   // Net times of a few milliseconds are scheduler noise, and their slope with them: a case whose
   // 1 MiB run is within kNoiseSeconds of its baseline is linear enough for any user.
-  if (net.back() < kNoiseSeconds) {
+  if (!sloped) {
+  } else if (net.back() < kNoiseSeconds) {
     line += "  (noise: under 0.1 s net)";
   } else if (slope > kMaxSlope) {
     line += "  SUPER-LINEAR";
@@ -404,12 +412,32 @@ void Report(Row& row, bool& failed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string filter = argc > 1 ? argv[1] : "";
+  std::string filter;
+  fs::path keep;  // --keep=DIR: each case's largest inputs are copied to DIR/<case>.
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.rfind("--sizes=", 0) == 0) {
+      kSizes.clear();
+      std::stringstream list(arg.substr(8));
+      for (std::string kib; std::getline(list, kib, ',');) kSizes.push_back(std::stoul(kib) * kKiB);
+    } else if (arg.rfind("--keep=", 0) == 0) {
+      keep = fs::absolute(arg.substr(7));
+    } else {
+      filter = arg;
+    }
+  }
+  if (kSizes.empty()) {
+    fmt::print(stderr, "--sizes needs at least one size in KiB\n");
+    return 2;
+  }
   const fs::path root = fs::temp_directory_path() / fmt::format("mien-size-sweep-{}", getpid());
   fs::create_directories(root);
   fmt::print("CPU seconds per run (the smaller of {}), minus the baseline (a minimal input) for the slope\n", kRepeats);
-  fmt::print("{:<34} {:>6} {:>7} {:>7} {:>7} {:>7} {:>7}  {:>5} {:>6}\n", "reader or pass", "base", "64K", "128K",
-             "256K", "512K", "1M", "slope", "MB rss");
+  std::string header = fmt::format("{:<34} {:>6}", "reader or pass", "base");
+  for (size_t size : kSizes)
+    header += fmt::format(" {:>7}", size % (1024 * kKiB) == 0 ? fmt::format("{}M", size / (1024 * kKiB))
+                                                              : fmt::format("{}K", size / kKiB));
+  fmt::print("{}  {:>5} {:>6}\n", header, "slope", "MB rss");
   bool failed = false;
   for (const Case& c : Cases()) {
     if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
@@ -439,6 +467,15 @@ int main(int argc, char** argv) {
       }
       row.bytes.push_back(static_cast<double>(fs::file_size(dir / c.input)));
       row.seconds.push_back(best);
+    }
+    if (!keep.empty()) {
+      std::string slug;
+      for (char ch : c.name) slug += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+      fs::create_directories(keep / slug);
+      fs::copy(dir, keep / slug, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+      std::string command = kMien;
+      for (const std::string& a : args) command += " " + a;
+      Spit(keep / slug / "command.sh", "cd \"$(dirname \"$0\")\" && exec " + command + "\n");
     }
     Report(row, failed);
   }
