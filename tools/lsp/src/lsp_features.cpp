@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <set>
 
 #include <fmt/format.h>
@@ -131,12 +133,26 @@ std::optional<int> RawAu(const ValueToken& ref) {
   return parsed->au;
 }
 
+// LSP locations of ranges in the files of `sources`, each file's line index made once: made per
+// location, a 1 MiB script's notes or references indexed the whole text again for each
+// (size_sweep_bench's didOpen spent 55% of its time there).
+class Locator {
+ public:
+  explicit Locator(const SourceManager& sources) : sources_(sources) {}
+  json operator()(const SourceRange& range) {
+    const SourceFile& file = sources_.file(range.file);
+    std::unique_ptr<LineIndex>& index = indexes_[range.file];
+    if (!index) index = std::make_unique<LineIndex>(file.text());
+    return {{"uri", UriFromPath(file.path())}, {"range", Range(*index, range.begin, range.end)}};
+  }
+
+ private:
+  const SourceManager& sources_;
+  std::map<FileId, std::unique_ptr<LineIndex>> indexes_;
+};
+
 // "file:line:col" of a range in any file of `sources`.
-json Location(const SourceManager& sources, const SourceRange& range) {
-  const SourceFile& file = sources.file(range.file);
-  LineIndex index(file.text());
-  return {{"uri", UriFromPath(file.path())}, {"range", Range(index, range.begin, range.end)}};
-}
+json Location(const SourceManager& sources, const SourceRange& range) { return Locator(sources)(range); }
 
 std::string ExplainLink(const FeatureContext& ctx, DiagKind kind) {
   if (ctx.explain_dir.empty()) return "";
@@ -304,6 +320,7 @@ namespace {
 json DiagnosticsJson(Document& doc, const FeatureContext& ctx) {
   const Document::Analysis& a = Analyze(doc, ctx);
   const LineIndex& index = doc.Index();
+  Locator locate(*a.sources);
   json list = json::array();
   for (const Diagnostic& d : a.diagnostics->all()) {
     if (d.severity == Severity::Ignored) continue;
@@ -321,7 +338,7 @@ json DiagnosticsJson(Document& doc, const FeatureContext& ctx) {
         const SourceFile& f = a.sources->file(d.range.file);
         LineColumn lc = f.Locate(d.range.begin);
         message = fmt::format("{}:{}:{}: {}", f.path(), lc.line, lc.column, message);
-        related.push_back({{"location", Location(*a.sources, d.range)}, {"message", d.message}});
+        related.push_back({{"location", locate(d.range)}, {"message", d.message}});
       } else if (!d.path.empty() && d.path != doc.path) {
         message = d.path + ": " + message;
       }
@@ -329,7 +346,7 @@ json DiagnosticsJson(Document& doc, const FeatureContext& ctx) {
     out["message"] = message;
     for (const DiagNote& n : d.notes) {
       if (!n.range.valid()) continue;
-      related.push_back({{"location", Location(*a.sources, n.range)}, {"message", n.message}});
+      related.push_back({{"location", locate(n.range)}, {"message", n.message}});
     }
     if (!related.empty()) out["relatedInformation"] = related;
     std::string link = ExplainLink(ctx, d.kind);
@@ -596,10 +613,11 @@ json References(Document& doc, const std::vector<Document*>& open, const Feature
   if (include_declaration && target->range.valid()) out.push_back(Location(*k.sources, target->range));
   for (Document* other : open) {
     const Document::Knowledge& ok = Know(*other, ctx);
+    Locator locate(*ok.sources);
     for (const EmblemUse& use : ok.script.emblems)
       for (const ValueToken& ref : use.refs)
         if (const Expression* e = EntryOf(ok.loaded.dictionary, ref); e && EntryKey(*ok.sources, *e) == key)
-          out.push_back(Location(*ok.sources, ref.range));
+          out.push_back(locate(ref.range));
   }
   return out;
 }
