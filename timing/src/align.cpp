@@ -111,69 +111,146 @@ struct Op {
   int script_count, timed_count;
 };
 
+// What AlignBlock reuses from one block to the next: its tables, and Similar's answers by the
+// words' ids (Similar depends on the normal forms only, and equal ids are equal forms).
+struct AlignScratch {
+  std::vector<uint8_t> back;
+  std::vector<int> similar_row;        // The script word's id for which similar_value[c] was found ...
+  std::vector<uint8_t> similar_value;  // ... Similar(that word, word of id c), by c.
+};
+
+// A polynomial hash of a normal form (mod 2^64), for which the hash of a concatenation follows
+// from its parts': Hash(x + y) = Hash(x) * Power(y) + Hash(y), with Power(y) = kBase^|y|.
+constexpr uint64_t kBase = 0x100000001b3ULL;
+uint64_t Hash(const std::string& text) {
+  uint64_t h = 0;
+  for (char c : text) h = h * kBase + static_cast<unsigned char>(c);
+  return h;
+}
+uint64_t Power(const std::string& text) {
+  uint64_t p = 1;
+  for (size_t k = 0; k < text.size(); ++k) p *= kBase;
+  return p;
+}
+
+// The concatenation of the `k` words ending before `end` in words[begin, ...): its length, or
+// -1 when there are fewer than k or one is empty (an empty word takes part in no merge), and its
+// hash. A merge is tried only where both agree with the word it would match, and IsConcat then
+// confirms it, so the hash only saves comparisons (lengths alone agree for most short words).
+struct Joined {
+  int64_t length = -1;
+  uint64_t hash = 0;
+};
+Joined Join(const std::vector<Word>& words, int begin, int end, int k) {
+  Joined out;
+  if (end - begin < k) return out;
+  int64_t length = 0;
+  for (int q = end - k; q < end; ++q) {
+    if (words[q].norm.empty()) return out;
+    length += static_cast<int64_t>(words[q].norm.size());
+    out.hash = out.hash * Power(words[q].norm) + Hash(words[q].norm);
+  }
+  out.length = length;
+  return out;
+}
+
 // Aligns s[s0, s0 + n) to t[t0, t0 + m). With `free_end` the alignment may stop before the end of
 // the timed words (the block's text may end anywhere in the window). Returns the moves in order.
+// Per cell the moves are offered in a fixed order (exact, merge and split of 2 then of 3, delete,
+// insert, substitute) and the first of equal costs is kept, so the table and the path it gives
+// are a function of the words alone. The loop works on per-row and per-column facts computed
+// once (ids, lengths, the lengths of 2 and 3 joined words), since it runs for every cell of
+// 2,000 x 4,500 per block: through the words themselves it was half of a 16,000-word compile.
 std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std::vector<Word>& t, int t0, int m,
-                           bool free_end) {
+                           bool free_end, AlignScratch& scratch) {
   const int width = m + 1;
-  std::vector<uint8_t> back(static_cast<size_t>(n + 1) * width, None);
+  std::vector<uint8_t>& back = scratch.back;
+  back.assign(static_cast<size_t>(n + 1) * width, None);
   // Rows i, i-1, ..., i-kMaxParts of costs, as a ring.
-  std::vector<std::vector<int>> rows(kMaxParts + 1, std::vector<int>(width, INT_MAX / 2));
-  auto row = [&](int i) -> std::vector<int>& { return rows[i % (kMaxParts + 1)]; };
-  // Prefix sums of the words' lengths and of the empty ones, so that a merge or split is tried
-  // only where the lengths add up: one subtraction per cell instead of a call of IsConcat (four
-  // per cell were 45% of aligning 12,000 words: size_sweep_bench's TextGrid case).
-  std::vector<size_t> s_length(static_cast<size_t>(n) + 1, 0), t_length(static_cast<size_t>(m) + 1, 0);
-  std::vector<int> s_empty(static_cast<size_t>(n) + 1, 0), t_empty(static_cast<size_t>(m) + 1, 0);
-  for (int i = 0; i < n; ++i) {
-    s_length[i + 1] = s_length[i] + s[s0 + i].norm.size();
-    s_empty[i + 1] = s_empty[i] + (s[s0 + i].norm.empty() ? 1 : 0);
+  constexpr int kInf = INT_MAX / 2;
+  std::vector<std::vector<int>> rows(kMaxParts + 1, std::vector<int>(width, kInf));
+  // Per timed column j (the word t[t0 + j - 1]): its id and length, and the lengths of it joined
+  // with the one or two words before it (-1 where that is no merge).
+  std::vector<int> t_id(width, -1);
+  std::vector<int64_t> t_len(width, 0);
+  std::vector<uint64_t> t_hash(width, 0);
+  std::vector<Joined> t_cat2(width), t_cat3(width);
+  for (int j = 1; j <= m; ++j) {
+    const Word& c = t[t0 + j - 1];
+    t_id[j] = c.id;
+    t_len[j] = static_cast<int64_t>(c.norm.size());
+    t_hash[j] = Hash(c.norm);
+    t_cat2[j] = Join(t, t0, t0 + j, 2);
+    t_cat3[j] = Join(t, t0, t0 + j, 3);
   }
-  for (int j = 0; j < m; ++j) {
-    t_length[j + 1] = t_length[j] + t[t0 + j].norm.size();
-    t_empty[j + 1] = t_empty[j] + (t[t0 + j].norm.empty() ? 1 : 0);
+  size_t ids = 0;
+  for (const std::vector<Word>* words : {&s, &t})
+    for (const Word& w : *words) ids = std::max(ids, static_cast<size_t>(w.id + 1));
+  if (scratch.similar_row.size() < ids) {
+    scratch.similar_row.assign(ids, -1);
+    scratch.similar_value.assign(ids, 0);
   }
-  for (int i = 0; i <= n; ++i) {
-    std::vector<int>& cur = row(i);
-    std::fill(cur.begin(), cur.end(), INT_MAX / 2);
-    for (int j = 0; j <= m; ++j) {
-      uint8_t* b = &back[static_cast<size_t>(i) * width + j];
-      if (i == 0 && j == 0) {
-        cur[0] = 0;
-        continue;
-      }
-      int best = INT_MAX / 2;
-      auto offer = [&](int cost, Move move) {
+  int* const similar_row = scratch.similar_row.data();
+  uint8_t* const similar_value = scratch.similar_value.data();
+  // Row 0: inserts only.
+  {
+    std::vector<int>& cur = rows[0];
+    cur[0] = 0;
+    for (int j = 1; j <= m; ++j) {
+      cur[j] = cur[j - 1] + kInsert;
+      back[j] = Insert;
+    }
+  }
+  for (int i = 1; i <= n; ++i) {
+    int* const cur = rows[i % (kMaxParts + 1)].data();
+    const int* const up1 = rows[(i - 1) % (kMaxParts + 1)].data();
+    const int* const up2 = rows[(i + kMaxParts + 1 - 2) % (kMaxParts + 1)].data();  // Read only when i >= 2.
+    const int* const up3 = rows[(i + kMaxParts + 1 - 3) % (kMaxParts + 1)].data();  // Read only when i >= 3.
+    uint8_t* const b = &back[static_cast<size_t>(i) * width];
+    const Word& a = s[s0 + i - 1];
+    const int a_id = a.id;
+    const int64_t a_len = static_cast<int64_t>(a.norm.size());
+    const uint64_t a_hash = Hash(a.norm);
+    const Joined s_cat2 = Join(s, s0, s0 + i, 2), s_cat3 = Join(s, s0, s0 + i, 3);
+    cur[0] = up1[0] + kDelete;
+    b[0] = Delete;
+    for (int j = 1; j <= m; ++j) {
+      const int diagonal = up1[j - 1];
+      int best = kInf;
+      uint8_t move = None;
+      auto offer = [&](int cost, Move what) {
         if (cost < best) {
           best = cost;
-          *b = move;
+          move = what;
         }
       };
-      if (i > 0 && j > 0) {
-        const Word& a = s[s0 + i - 1];
-        const Word& c = t[t0 + j - 1];
-        if (a.id >= 0 && a.id == c.id) offer(row(i - 1)[j - 1] + kMatch, Exact);
-        for (int k = 2; k <= kMaxParts; ++k) {
-          if (j >= k && t_length[j] - t_length[j - k] == a.norm.size() && t_empty[j] == t_empty[j - k] &&
-              IsConcat(a.norm, t, t0 + j - k, k))
-            offer(row(i - 1)[j - k] + kMerge, k == 2 ? Merge2 : Merge3);
-          if (i >= k && s_length[i] - s_length[i - k] == c.norm.size() && s_empty[i] == s_empty[i - k] &&
-              IsConcat(c.norm, s, s0 + i - k, k))
-            offer(row(i - k)[j - 1] + kMerge, k == 2 ? Split2 : Split3);
-        }
-      }
-      if (i > 0) offer(row(i - 1)[j] + kDelete, Delete);
-      if (j > 0) offer(cur[j - 1] + kInsert, Insert);
+      if (a_id >= 0 && a_id == t_id[j]) offer(diagonal + kMatch, Exact);
+      if (t_cat2[j].hash == a_hash && t_cat2[j].length == a_len && IsConcat(a.norm, t, t0 + j - 2, 2))
+        offer(up1[j - 2] + kMerge, Merge2);
+      if (s_cat2.hash == t_hash[j] && s_cat2.length == t_len[j] && IsConcat(t[t0 + j - 1].norm, s, s0 + i - 2, 2))
+        offer(up2[j - 1] + kMerge, Split2);
+      if (t_cat3[j].hash == a_hash && t_cat3[j].length == a_len && IsConcat(a.norm, t, t0 + j - 3, 3))
+        offer(up1[j - 3] + kMerge, Merge3);
+      if (s_cat3.hash == t_hash[j] && s_cat3.length == t_len[j] && IsConcat(t[t0 + j - 1].norm, s, s0 + i - 3, 3))
+        offer(up3[j - 1] + kMerge, Split3);
+      offer(up1[j] + kDelete, Delete);
+      offer(cur[j - 1] + kInsert, Insert);
       // The edit distance is the expensive test: only when a substitution would win.
-      if (i > 0 && j > 0 && row(i - 1)[j - 1] + kSubstitute < best && s[s0 + i - 1].id != t[t0 + j - 1].id &&
-          Similar(s[s0 + i - 1], t[t0 + j - 1]))
-        offer(row(i - 1)[j - 1] + kSubstitute, Substitute);
+      const int c_id = t_id[j];
+      if (diagonal + kSubstitute < best && a_id != c_id && a_id >= 0 && c_id >= 0) {
+        if (similar_row[c_id] != a_id) {
+          similar_row[c_id] = a_id;
+          similar_value[c_id] = Similar(a, t[t0 + j - 1]) ? 1 : 0;
+        }
+        if (similar_value[c_id]) offer(diagonal + kSubstitute, Substitute);
+      }
       cur[j] = best;
+      b[j] = move;
     }
   }
   int i = n, j = m;
   if (free_end) {
-    const std::vector<int>& last = row(n);
+    const std::vector<int>& last = rows[n % (kMaxParts + 1)];
     j = static_cast<int>(std::min_element(last.begin(), last.end()) - last.begin());
   }
   std::vector<Op> ops;
@@ -204,6 +281,7 @@ std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std:
 // alignment (its end is least certain) and continuing from there.
 std::vector<Op> AlignAll(const std::vector<Word>& s, const std::vector<Word>& t) {
   std::vector<Op> all;
+  AlignScratch scratch;
   int i0 = 0, j0 = 0;
   const int n = static_cast<int>(s.size()), m = static_cast<int>(t.size());
   while (true) {
@@ -213,13 +291,13 @@ std::vector<Op> AlignAll(const std::vector<Word>& s, const std::vector<Word>& t)
       return all;
     }
     if (static_cast<size_t>(rn + 1) * static_cast<size_t>(rm + 1) <= kMaxCells) {
-      std::vector<Op> ops = AlignBlock(s, i0, rn, t, j0, rm, false);
+      std::vector<Op> ops = AlignBlock(s, i0, rn, t, j0, rm, false, scratch);
       all.insert(all.end(), ops.begin(), ops.end());
       return all;
     }
     int bn = std::min(rn, kBlock);
     int bm = std::min(rm, kWindow);
-    std::vector<Op> ops = AlignBlock(s, i0, bn, t, j0, bm, true);
+    std::vector<Op> ops = AlignBlock(s, i0, bn, t, j0, bm, true, scratch);
     int keep = bn == rn ? bn : bn / 2;
     int si = 0, tj = 0;
     for (const Op& op : ops) {
