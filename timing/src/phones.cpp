@@ -2,6 +2,7 @@
 // word's phones over its interval.
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mien/timing/timing.h"
@@ -30,11 +31,15 @@ constexpr Rule kRules[] = {
     {"w", "W"},    {"x", "K S"},  {"z", "Z"},
 };
 
+// A phone whose first two letters are an ARPAbet vowel's ("AH", "AH0"). Runs twice per phone of
+// every word: two bytes compared to the vowels' pairs, without a string comparison each.
 bool IsVowelPhone(const std::string& phone) {
-  static const char* kVowels[] = {"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER",
-                                  "EY", "IH", "IY", "OW", "OY", "UH", "UW"};
-  for (const char* v : kVowels)
-    if (phone.compare(0, 2, v) == 0) return true;
+  static constexpr char kVowels[][2] = {{'A', 'A'}, {'A', 'E'}, {'A', 'H'}, {'A', 'O'}, {'A', 'W'},
+                                        {'A', 'Y'}, {'E', 'H'}, {'E', 'R'}, {'E', 'Y'}, {'I', 'H'},
+                                        {'I', 'Y'}, {'O', 'W'}, {'O', 'Y'}, {'U', 'H'}, {'U', 'W'}};
+  if (phone.size() < 2) return false;
+  for (const auto& v : kVowels)
+    if (phone[0] == v[0] && phone[1] == v[1]) return true;
   return false;
 }
 
@@ -70,10 +75,13 @@ std::vector<std::string> LetterPhones(const std::string& word) {
         continue;
       }
       size_t matched = 0;
+      const std::string_view rest = std::string_view(letters).substr(i);
       for (const Rule& rule : kRules) {
-        size_t n = std::strlen(rule.letters);
-        if (n > matched && letters.compare(i, n, rule.letters) == 0) {
-          matched = n;
+        // The first letter decides most rules: no length or comparison for the others.
+        if (rule.letters[0] != rest[0]) continue;
+        const std::string_view rule_letters(rule.letters);
+        if (rest.substr(0, rule_letters.size()) == rule_letters) {
+          matched = rule_letters.size();
           Append(out, rule.phones);
           break;
         }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -14,13 +16,16 @@
 namespace mien {
 namespace {
 
-// LetterPhones spread over each word's interval.
+// LetterPhones spread over each word's interval. A script says the same words again and again:
+// each distinct word is spelled out once.
 std::vector<TimedPhone> PhonesFromLetters(const std::vector<TimedWord>& words) {
   std::vector<TimedPhone> phones;
+  std::unordered_map<std::string, std::vector<std::string>> spelled;
   for (size_t k = 0; k < words.size() && phones.size() < kMaxTimingPhones; ++k) {
-    std::vector<TimedPhone> spread =
-        SpreadPhones(LetterPhones(words[k].text), words[k].start, words[k].end, static_cast<int>(k));
-    phones.insert(phones.end(), spread.begin(), spread.end());
+    auto it = spelled.find(words[k].text);
+    if (it == spelled.end()) it = spelled.emplace(words[k].text, LetterPhones(words[k].text)).first;
+    std::vector<TimedPhone> spread = SpreadPhones(it->second, words[k].start, words[k].end, static_cast<int>(k));
+    phones.insert(phones.end(), std::make_move_iterator(spread.begin()), std::make_move_iterator(spread.end()));
   }
   if (phones.size() > kMaxTimingPhones) phones.resize(kMaxTimingPhones);
   return phones;
