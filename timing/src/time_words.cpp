@@ -169,6 +169,7 @@ TimedSpeech TimeWords(const std::vector<SpeechToken>& tokens, const TimingReques
     SpeechVoice voice;
     voice.name = request.voice;
     voice.words_per_minute = request.words_per_minute;
+    voice.keep_samples = false;                  // Only the phones are fitted into the file's words.
     Diagnostics ignored(diagnostics.sources());  // Without espeak-ng the letters place the phones.
     SpeechSynthesis speech = SynthesizeSpeech(tokens, voice, ignored);
     if (speech.ok && speech.words.size() == out.words.size()) {

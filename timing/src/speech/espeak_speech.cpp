@@ -213,13 +213,18 @@ SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const S
   for (const SpeechToken& t : tokens)
     if (t.kind == SpeechToken::Kind::Word) out.words.push_back(TimedWord{t.text, 0, 0});
   out.phones.reserve(word_count * 4);
-  out.samples.assign(static_cast<size_t>(Seconds(voice.lead_in, rate)), 0);
+  // The take's length in samples so far (out.samples.size() when they are kept).
+  size_t take = static_cast<size_t>(Seconds(voice.lead_in, rate));
+  if (voice.keep_samples) out.samples.assign(take, 0);
   const int64_t min_edge_silence = rate / 20;  // 50 ms: longer than a stop closure, shorter than a pause.
   std::vector<SpeechText> turns = BuildSpeechTexts(tokens);
+  std::vector<int16_t> audio;  // One turn's samples; its memory serves every turn.
   for (size_t i = 0; i < turns.size(); ++i) {
     const SpeechText& turn = turns[i];
     Collector collector;
     collector.sample_rate = rate;
+    audio.clear();
+    collector.audio.swap(audio);
     g_collector = &collector;
     espeak_ERROR status =
         espeak->Synth(turn.text.c_str(), turn.text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, nullptr);
@@ -242,8 +247,12 @@ SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const S
     while (keep > 0 && collector.audio[keep - 1] == 0) --keep;
     keep = std::max(keep, static_cast<size_t>(std::ceil(times.empty() ? 0.0 : times.back().second)));
     keep = std::min(keep, collector.audio.size());
-    if (i > 0) out.samples.insert(out.samples.end(), static_cast<size_t>(Seconds(voice.turn_pause, rate)), 0);
-    const double offset = static_cast<double>(out.samples.size());
+    if (i > 0) {
+      const size_t pause = static_cast<size_t>(Seconds(voice.turn_pause, rate));
+      if (voice.keep_samples) out.samples.insert(out.samples.end(), pause, 0);
+      take += pause;
+    }
+    const double offset = static_cast<double>(take);
     for (size_t k = 0; k < times.size(); ++k) {
       TimedWord& w = out.words[static_cast<size_t>(turn.word_index[k])];
       w.start = (offset + times[k].first) / rate;
@@ -254,7 +263,10 @@ SpeechSynthesis SynthesizeSpeech(const std::vector<SpeechToken>& tokens, const S
       out.phones.push_back(TimedPhone{p.name, (offset + static_cast<double>(p.start)) / rate,
                                       (offset + static_cast<double>(p.end)) / rate, word});
     }
-    out.samples.insert(out.samples.end(), collector.audio.begin(), collector.audio.begin() + static_cast<long>(keep));
+    if (voice.keep_samples)
+      out.samples.insert(out.samples.end(), collector.audio.begin(), collector.audio.begin() + static_cast<long>(keep));
+    take += keep;
+    collector.audio.swap(audio);
   }
   out.ok = true;
   return out;

@@ -22,6 +22,9 @@ struct SpeechVoice {
   double lead_in = 0.2;        // Silence before the first word (as the text model's lead_in).
   double turn_pause = 0.8;     // Silence between turns (speaker changes, blank lines).
   SourceRange name_range;      // Where the voice was chosen (@set speech.voice), for diagnostics.
+  // False: SpeechSynthesis::samples stays empty (the times are the same), for a caller that needs
+  // only the times and phones (an hour of speech is 150 MB of PCM).
+  bool keep_samples = true;
 };
 
 // espeak-ng's rate limits in words per minute.
