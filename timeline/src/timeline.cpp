@@ -63,8 +63,10 @@ double EvaluateCurve(const Curve& curve, double t) {
   auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Key& k) { return x < k.time; });
   if (it == keys.end()) return keys.back().value;
   if (it == keys.begin()) return keys.front().value;
-  const Key& k1 = *it;
-  const Key& k0 = *(it - 1);
+  return EaseBetween(*(it - 1), *it, t);
+}
+
+double EaseBetween(const Key& k0, const Key& k1, double t) {
   double span = k1.time - k0.time;
   if (span <= 0) return k1.value;
   double u = (t - k0.time) / span;
