@@ -216,27 +216,36 @@ std::vector<Op> AlignBlock(const std::vector<Word>& s, int s0, int n, const std:
     b[0] = Delete;
     for (int j = 1; j <= m; ++j) {
       const int diagonal = up1[j - 1];
-      int best = kInf;
-      uint8_t move = None;
+      const int c_id = t_id[j];
+      const bool exact = a_id >= 0 && a_id == c_id;
+      int best = exact ? diagonal + kMatch : kInf;
+      uint8_t move = exact ? Exact : None;
       auto offer = [&](int cost, Move what) {
         if (cost < best) {
           best = cost;
           move = what;
         }
       };
-      if (a_id >= 0 && a_id == t_id[j]) offer(diagonal + kMatch, Exact);
-      if (t_cat2[j].hash == a_hash && t_cat2[j].length == a_len && IsConcat(a.norm, t, t0 + j - 2, 2))
-        offer(up1[j - 2] + kMerge, Merge2);
-      if (s_cat2.hash == t_hash[j] && s_cat2.length == t_len[j] && IsConcat(t[t0 + j - 1].norm, s, s0 + i - 2, 2))
-        offer(up2[j - 1] + kMerge, Split2);
-      if (t_cat3[j].hash == a_hash && t_cat3[j].length == a_len && IsConcat(a.norm, t, t0 + j - 3, 3))
-        offer(up1[j - 3] + kMerge, Merge3);
-      if (s_cat3.hash == t_hash[j] && s_cat3.length == t_len[j] && IsConcat(t[t0 + j - 1].norm, s, s0 + i - 3, 3))
-        offer(up3[j - 1] + kMerge, Split3);
-      offer(up1[j] + kDelete, Delete);
-      offer(cur[j - 1] + kInsert, Insert);
+      // Merges and splits are rare: one test of the four hashes before any of them is tried.
+      if ((t_cat2[j].hash == a_hash) | (s_cat2.hash == t_hash[j]) | (t_cat3[j].hash == a_hash) |
+          (s_cat3.hash == t_hash[j])) {
+        if (t_cat2[j].hash == a_hash && t_cat2[j].length == a_len && IsConcat(a.norm, t, t0 + j - 2, 2))
+          offer(up1[j - 2] + kMerge, Merge2);
+        if (s_cat2.hash == t_hash[j] && s_cat2.length == t_len[j] && IsConcat(t[t0 + j - 1].norm, s, s0 + i - 2, 2))
+          offer(up2[j - 1] + kMerge, Split2);
+        if (t_cat3[j].hash == a_hash && t_cat3[j].length == a_len && IsConcat(a.norm, t, t0 + j - 3, 3))
+          offer(up1[j - 3] + kMerge, Merge3);
+        if (s_cat3.hash == t_hash[j] && s_cat3.length == t_len[j] && IsConcat(t[t0 + j - 1].norm, s, s0 + i - 3, 3))
+          offer(up3[j - 1] + kMerge, Split3);
+      }
+      // Delete and insert as selects, not branches (which way they go is data, not pattern).
+      const int deleted = up1[j] + kDelete;
+      move = deleted < best ? static_cast<uint8_t>(Delete) : move;
+      best = deleted < best ? deleted : best;
+      const int inserted = cur[j - 1] + kInsert;
+      move = inserted < best ? static_cast<uint8_t>(Insert) : move;
+      best = inserted < best ? inserted : best;
       // The edit distance is the expensive test: only when a substitution would win.
-      const int c_id = t_id[j];
       if (diagonal + kSubstitute < best && a_id != c_id && a_id >= 0 && c_id >= 0) {
         if (similar_row[c_id] != a_id) {
           similar_row[c_id] = a_id;
