@@ -110,6 +110,11 @@ class Outputs : public ::testing::Test {
          "AU12"},
         {"validate --json", "validate --model m.json --neutral neutral.obj --target 12=au12.obj --json {OUT}",
          "runtime", "AU12"},
+        // The page and its bundle (the PNGs of --still, dict show --still and dict sheet need a
+        // headless Chromium per run and are checked by the input clashes below instead).
+        {"preview -o", "preview s.mien -o {OUT} --no-wav --stdlib " + stdlib, "runtime", "<!DOCTYPE html>"},
+        {"preview --bundle", "preview s.mien -o p.html --bundle {OUT} --no-wav --stdlib " + stdlib, "runtime",
+         "\"mien-preview-bundle\""},
     };
     std::vector<OutputCase> cases;
     for (const OutputCase& c : all) {
@@ -327,6 +332,9 @@ TEST_F(Outputs, AnOutputThatIsAnInputIsRefused) {
   clashes.push_back(
       {"fit --neutral neutral.obj --target 12=au12.obj --points all --refine none -o au12.obj", "au12.obj"});
   clashes.push_back({"validate --model m.json --neutral neutral.obj --target 12=au12.obj --csv m.json", "m.json"});
+  clashes.push_back({"preview s.mien -o s.mien --no-wav", "s.mien"});
+  clashes.push_back({"preview imports.mien -o p.html --bundle mod.mien --no-wav", "mod.mien"});
+  clashes.push_back({"preview s.mien --still 0.5 -o alias.mien --no-wav", "s.mien"});  // Before Chromium starts.
 #endif
   for (const Clash& c : clashes) {
     SCOPED_TRACE(c.args);
@@ -392,6 +400,7 @@ TEST_F(Outputs, TwoOutputsOfOneRunMayNotBeTheSameFile) {
   };
 #ifdef MIEN_LIMITS_WITH_RUNTIME
   runs.push_back("validate --model m.json --neutral neutral.obj --target 12=au12.obj --csv c.json --json c.json");
+  runs.push_back("preview s.mien -o c.json --bundle c.json --no-wav");
 #endif
   for (const std::string& args : runs) {
     SCOPED_TRACE(args);
