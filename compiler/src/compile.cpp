@@ -217,8 +217,9 @@ SpeechForRules MouthForRules(const Script& script, const std::vector<TimedPhone>
   SpeechForRules mouth;
   for (size_t p = 0; p < table.parameters.size(); ++p)
     if (table.AuOf(p) > 0) mouth.aus.insert(table.AuOf(p));
+  PhoneVisemes lookup(table, alphabet);
   for (const TimedPhone& phone : phones) {
-    const int v = table.Lookup(alphabet, phone.name);
+    const int v = lookup(phone.name);
     if (v < 0 || !table.visemes[static_cast<size_t>(v)].closure) continue;
     if (phone.word < 0 || static_cast<size_t>(phone.word) >= script.word_turn.size()) continue;
     const size_t turn = static_cast<size_t>(script.word_turn[static_cast<size_t>(phone.word)]);

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <set>
 #include <string_view>
-#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -332,12 +331,9 @@ std::vector<VisemeSegment> MakeVisemeSegments(const VisemeTable& table, const st
   // "next": the viseme of the following known phone, or silence at the end.
   std::vector<int> visemes(phones.size());
   int following = 0;
-  // A speech has a few dozen distinct phones: each is looked up in the table once.
-  std::unordered_map<std::string, int> looked_up;
+  PhoneVisemes lookup(table, alphabet);
   for (size_t i = phones.size(); i-- > 0;) {
-    auto it = looked_up.find(phones[i].name);
-    if (it == looked_up.end()) it = looked_up.emplace(phones[i].name, table.Lookup(alphabet, phones[i].name)).first;
-    int v = it->second;
+    int v = lookup(phones[i].name);
     if (v == VisemeTable::kNextViseme) v = following;
     visemes[i] = v;
     if (v >= 0 && phones[i].end > phones[i].start) following = v;

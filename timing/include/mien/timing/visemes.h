@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mien/timing/timing.h"  // TimedPhone
@@ -39,6 +41,25 @@ struct VisemeTable {
   // stress digits dropped; IPA modifiers and length marks dropped on a miss): an index into
   // `visemes`, kNextViseme, or -2 when the table does not know the phone.
   int Lookup(const std::string& alphabet, const std::string& phone) const;
+};
+
+// VisemeTable::Lookup of one alphabet's phones, each distinct phone looked up once: a speech
+// says a few dozen phones over and over, and each look-up compares strings in the table's map.
+// `table` must outlive it.
+class PhoneVisemes {
+ public:
+  PhoneVisemes(const VisemeTable& table, std::string alphabet) : table_(table), alphabet_(std::move(alphabet)) {}
+  // table.Lookup(alphabet, phone).
+  int operator()(const std::string& phone) {
+    auto it = known_.find(phone);
+    if (it == known_.end()) it = known_.emplace(phone, table_.Lookup(alphabet_, phone)).first;
+    return it->second;
+  }
+
+ private:
+  const VisemeTable& table_;
+  std::string alphabet_;
+  std::unordered_map<std::string, int> known_;
 };
 
 // Where a table file is wrong: 1-based line and column, and what is wrong.
