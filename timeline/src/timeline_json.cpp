@@ -117,6 +117,12 @@ class JsonWriter {
       out_ += "null";  // What nlohmann writes for NaN and infinities.
       return;
     }
+    // Most samples of a long timeline are a channel at rest: nlohmann writes +0 as "0.0", and
+    // that needs no conversion.
+    if (v == 0 && !std::signbit(v)) {
+      out_ += "0.0";
+      return;
+    }
     // nlohmann's own Grisu2 conversion and layout ("1.0", "1e-07"), so every digit stays as before.
     std::array<char, 64> buffer;
     char* end = nlohmann::detail::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
