@@ -331,8 +331,9 @@ std::vector<VisemeSegment> MakeVisemeSegments(const VisemeTable& table, const st
   // "next": the viseme of the following known phone, or silence at the end.
   std::vector<int> visemes(phones.size());
   int following = 0;
+  PhoneVisemes lookup(table, alphabet);
   for (size_t i = phones.size(); i-- > 0;) {
-    int v = table.Lookup(alphabet, phones[i].name);
+    int v = lookup(phones[i].name);
     if (v == VisemeTable::kNextViseme) v = following;
     visemes[i] = v;
     if (v >= 0 && phones[i].end > phones[i].start) following = v;
