@@ -46,9 +46,11 @@ std::string Start() {
 std::string Edit(int version) {
   json change = {{"range", {{"start", {{"line", 3}, {"character", 0}}}, {"end", {{"line", 3}, {"character", 0}}}}},
                  {"text", version % 2 ? "x" : "y"}};
-  return Frame({{"jsonrpc", "2.0"},
-                {"method", "textDocument/didChange"},
-                {"params", {{"textDocument", {{"uri", kUri}, {"version", version}}}, {"contentChanges", {change}}}}});
+  return Frame(
+      {{"jsonrpc", "2.0"},
+       {"method", "textDocument/didChange"},
+       {"params",
+        {{"textDocument", {{"uri", kUri}, {"version", version}}}, {"contentChanges", json::array({change})}}}});
 }
 
 void BM_LspDiagnosticsAfterEdit10KB_InProcess(benchmark::State& state) {

@@ -59,12 +59,13 @@ json MakeRig(const std::vector<std::string>& names) {
   if (!weights.empty()) weights.back() = 0.25;
   json primitive = {{"attributes", {{"POSITION", 0}}}, {"material", 0}};
   if (!names.empty()) primitive["targets"] = targets;
-  json mesh = {{"name", "Face"}, {"primitives", {primitive}}};
+  json mesh = {{"name", "Face"}, {"primitives", json::array({primitive})}};
   if (!names.empty()) {
     mesh["weights"] = weights;
     mesh["extras"] = {{"targetNames", names}};
   }
-  doc["meshes"] = {mesh};
+  // json::array, not {mesh}: a braced list of one json is a copy for clang and an array for gcc.
+  doc["meshes"] = json::array({mesh});
   doc["materials"] = {{{"name", "Skin"},
                        {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.6, 0.5, 1.0}}}},
                        {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 2.0}}}}}}};
