@@ -43,11 +43,6 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_LIST_DIR AND NOT PROJECT_NAME STREQUA
   add_compile_options(-fsanitize=fuzzer-no-link,${MIEN_FUZZ_SANITIZERS} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -Wno-defaulted-function-deleted)
   add_link_options(-fsanitize=${MIEN_FUZZ_SANITIZERS})
-  # With the sanitizers' and libFuzzer's instrumentation inside them, Eigen's small expression
-  # functions grow past clang's inlining threshold and stay calls, each with an ASan stack frame:
-  # FitAgreement.SyntheticDisplacements took 165 s of CPU so, 39 s with them forced inline, against
-  # 2.2 s in the plain build (2026-12-17, same machine, loaded). Eigen leaves the macro to us.
-  add_compile_definitions("EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
   # clang 14 cannot compile Debian's antlr4-runtime.h (pitfalls.md): our copy comes first.
   include_directories(BEFORE "${CMAKE_CURRENT_SOURCE_DIR}/include")
   # The shared ANTLR runtime: antlr_oom.supp suppresses its leak by library name.
