@@ -201,7 +201,7 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       const sample = () => new Promise((r) => {
         const s = [];
         const f = (ts) => {
-          if (m.t < m.b.duration - 0.05) s.push([ts, m.t]);
+          if (m.t < m.b.duration - 0.05) s.push([ts, m.t, a.currentTime]);
           if (ts - (s.length ? s[0][0] : ts) < 500 && m.t < m.b.duration - 0.05) requestAnimationFrame(f); else r(s);
         };
         requestAnimationFrame(f);
@@ -216,7 +216,10 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       out.samples = s.length;
       out.fps = s.length > 1 ? (s.length - 1) / ((last[0] - first[0]) / 1000) : 0;
       out.rate = s.length > 1 ? (last[1] - first[1]) / ((last[0] - first[0]) / 1000) : NaN;
-      out.lag = Math.abs(a.currentTime - m.t);
+      // The lag inside the last sampled frame: read after the sampling, the audio may already
+      // have reached the end of the timeline while the face waits for its next frame (a CI run
+      // measured 1763 ms so, 2026-12-17).
+      out.lag = Math.abs(last[2] - last[1]);
       out.audioRate = a.playbackRate;
       m.pause();
       m.selection = [0.5, 0.7]; document.getElementById('loop').checked = true;
