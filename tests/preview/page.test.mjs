@@ -200,9 +200,16 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       // Samples stop before the 2 s timeline ends (1 s of playing at 2x).
       const sample = () => new Promise((r) => {
         const s = [];
+        let startedAt = null;
         const f = (ts) => {
-          if (m.t < m.b.duration - 0.05) s.push([ts, m.t, a.currentTime]);
-          if (ts - (s.length ? s[0][0] : ts) < 500 && m.t < m.b.duration - 0.05) requestAnimationFrame(f); else r(s);
+          // Only frames in which the audio is playing: until it starts (late, under load) and
+          // once it has ended, the page runs on its own clock (viewer.js frame()), which is
+          // right but not what this test checks.
+          // The first 100 ms of playing are left out too: the audio clock starts unevenly.
+          const playing = m.t < m.b.duration - 0.05 && !a.paused && !a.ended;
+          if (playing && startedAt === null) startedAt = ts;
+          if (playing && ts - startedAt >= 100) s.push([ts, m.t, a.currentTime]);
+          if (ts - (s.length ? s[0][0] : ts) < 500 && m.t < m.b.duration - 0.05 && !a.ended) requestAnimationFrame(f); else r(s);
         };
         requestAnimationFrame(f);
       });
@@ -210,7 +217,8 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       const speed = document.getElementById('speed');
       speed.value = '2'; speed.dispatchEvent(new Event('change'));
       document.getElementById('play').click();
-      await wait(100);
+      // No timer before sampling: Chromium may throttle a headless page's timers to about a
+      // second, by which time the 2 s of timeline at 2x are over (fresh-clone runs, 2026-12-17).
       const s = await sample();
       const [first, last] = [s[0], s[s.length - 1]];
       out.samples = s.length;
@@ -219,7 +227,7 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       // The lag inside the last sampled frame: read after the sampling, the audio may already
       // have reached the end of the timeline while the face waits for its next frame (a CI run
       // measured 1763 ms so, 2026-12-17).
-      out.lag = Math.abs(last[2] - last[1]);
+      out.lag = s.length ? Math.abs(last[2] - last[1]) : NaN;
       out.audioRate = a.playbackRate;
       m.pause();
       m.selection = [0.5, 0.7]; document.getElementById('loop').checked = true;
