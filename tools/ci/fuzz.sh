@@ -35,9 +35,7 @@ cmake -S "$ROOT/tests/fuzz" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIEN_BUILD_RUNTIME="$FUZZ_RUNTIME" >/dev/null
 TARGETS=("$@")
 if [[ ${#TARGETS[@]} -eq 0 ]]; then
-  # `rig` is left out of the default run: its first libFuzzer run (2026-12-17) found an accepted
-  # rig whose output is refused (`nodes' not found), open in issue 14. Run it by name.
-  mapfile -t TARGETS < <(sed -n 's/^MIEN_FUZZ_ALL_TARGETS:INTERNAL=//p' "$BUILD/CMakeCache.txt" | tr ';' '\n' | grep -vx rig)
+  mapfile -t TARGETS < <(sed -n 's/^MIEN_FUZZ_ALL_TARGETS:INTERNAL=//p' "$BUILD/CMakeCache.txt" | tr ';' '\n')
 fi
 # `mien` too: its `dict export` of the stdlib seeds the dictionary JSON reader.
 cmake --build "$BUILD" -j2 --target "${TARGETS[@]/%/_fuzz}" mien

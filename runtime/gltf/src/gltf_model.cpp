@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -141,29 +142,43 @@ bool WriteModel(const tinygltf::Model& model, bool binary, std::string& bytes, s
     return false;
   }
   bytes = out.str();
-  // tinygltf 2.7 writes a perspective camera's zfar even when the file had none (an infinite
-  // projection), as 0, which glTF forbids (zfar > znear): it is taken out again.
+  // tinygltf 2.7 writes two things glTF forbids, mended here in the JSON it wrote:
+  //  - a perspective camera without zfar (an infinite projection) gets zfar 0 (zfar > znear);
+  //  - an object with nothing tinygltf knows to write (a node of only unknown members) becomes
+  //    null in its array, which readers, tinygltf among them, refuse.
   std::vector<size_t> infinite;
   for (size_t c = 0; c < model.cameras.size(); ++c)
     if (model.cameras[c].type == "perspective" && !(model.cameras[c].perspective.zfar > 0)) infinite.push_back(c);
-  if (!infinite.empty()) {
-    size_t at = binary ? 20 : 0;
-    size_t length = binary ? (size_t(uint8_t(bytes[12])) | size_t(uint8_t(bytes[13])) << 8 |
-                              size_t(uint8_t(bytes[14])) << 16 | size_t(uint8_t(bytes[15])) << 24)
-                           : bytes.size();
+  const size_t at = binary ? 20 : 0;
+  const size_t length = binary ? (size_t(uint8_t(bytes[12])) | size_t(uint8_t(bytes[13])) << 8 |
+                                  size_t(uint8_t(bytes[14])) << 16 | size_t(uint8_t(bytes[15])) << 24)
+                               : bytes.size();
+  // Only a document that can need a mend is parsed again: "null" appears in the JSON text of
+  // every one with an empty object (and in some others, which are left as they were).
+  if (!infinite.empty() || std::string_view(bytes).substr(at, length).find("null") != std::string_view::npos) {
     nlohmann::json doc = nlohmann::json::parse(bytes.substr(at, length));
+    bool changed = !infinite.empty();
     for (size_t c : infinite) doc["cameras"][c]["perspective"].erase("zfar");
-    std::string text = binary ? doc.dump() : doc.dump(2) + "\n";
-    if (binary) {
-      text.resize((text.size() + 3) & ~size_t(3), ' ');
-      std::string rest = bytes.substr(at + length);
-      uint32_t total = uint32_t(20 + text.size() + rest.size()), chunk = uint32_t(text.size());
-      bytes = bytes.substr(0, 8);
-      for (uint32_t v : {total, chunk})
-        for (int k = 0; k < 4; ++k) bytes += char((v >> (8 * k)) & 0xFF);
-      bytes += "JSON" + text + rest;
-    } else {
-      bytes = text;
+    for (nlohmann::json& member : doc)
+      if (member.is_array())
+        for (nlohmann::json& element : member)
+          if (element.is_null()) {
+            element = nlohmann::json::object();
+            changed = true;
+          }
+    if (changed) {
+      std::string text = binary ? doc.dump() : doc.dump(2) + "\n";
+      if (binary) {
+        text.resize((text.size() + 3) & ~size_t(3), ' ');
+        std::string rest = bytes.substr(at + length);
+        uint32_t total = uint32_t(20 + text.size() + rest.size()), chunk = uint32_t(text.size());
+        bytes = bytes.substr(0, 8);
+        for (uint32_t v : {total, chunk})
+          for (int k = 0; k < 4; ++k) bytes += char((v >> (8 * k)) & 0xFF);
+        bytes += "JSON" + text + rest;
+      } else {
+        bytes = text;
+      }
     }
   }
   if (binary && bytes.size() > std::numeric_limits<uint32_t>::max()) {
