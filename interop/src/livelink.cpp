@@ -15,14 +15,6 @@ namespace {
 const char* const kRotationColumns[] = {"HeadYaw",     "HeadPitch",   "HeadRoll",      "LeftEyeYaw",  "LeftEyePitch",
                                         "LeftEyeRoll", "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
 
-// Value of (au, any side) at t: the max over the track's channels of that AU.
-double MaxAuValue(const Track& track, int au, double t, Blend blend) {
-  double v = 0;
-  for (const Channel& c : track.channels)
-    if (c.au == au) v = std::max(v, EvaluateChannel(c, t, blend));
-  return std::clamp(v, 0.0, 1.0);
-}
-
 std::array<double, kArkitShapeCount> ShapesAt(const Timeline& timeline, const Track& track, const ArkitMapping& mapping,
                                               double t) {
   return ApplyArkitMapping(
@@ -125,6 +117,18 @@ std::string ExportArkitJson(const Timeline& input, int track_index, const ArkitM
   return doc.dump() + "\n";
 }
 
+double MaxAuValue(const Track& track, int au, double t, Blend blend) {
+  double v = 0;
+  for (const Channel& c : track.channels)
+    if (c.au == au) v = std::max(v, EvaluateChannel(c, t, blend));
+  return std::clamp(v, 0.0, 1.0);
+}
+
+HeadTurn HeadTurnAt(const Track& track, double t, Blend blend, const LiveLinkAngles& angles) {
+  auto v = [&](int au) { return MaxAuValue(track, au, t, blend); };
+  return {(v(51) - v(52)) * angles.head_yaw, (v(54) - v(53)) * angles.head_pitch, (v(55) - v(56)) * angles.head_roll};
+}
+
 std::string LiveLinkTimecode(long long frame, int fps) {
   long long seconds = frame / fps;
   return fmt::format("{:02d}:{:02d}:{:02d}:{:02d}.000", seconds / 3600, seconds / 60 % 60, seconds % 60, frame % fps);
@@ -146,15 +150,8 @@ std::string ExportLiveLinkCsv(const Timeline& input, int track_index, const Arki
     for (double w : ShapesAt(timeline, track, mapping, t)) out += "," + W(w);
     auto v = [&](int au) { return MaxAuValue(track, au, t, timeline.blend); };
     double eye_yaw = (v(61) - v(62)) * a.eye_yaw, eye_pitch = (v(64) - v(63)) * a.eye_pitch;
-    double rot[9] = {(v(51) - v(52)) * a.head_yaw,
-                     (v(54) - v(53)) * a.head_pitch,
-                     (v(55) - v(56)) * a.head_roll,
-                     eye_yaw,
-                     eye_pitch,
-                     0,
-                     eye_yaw,
-                     eye_pitch,
-                     0};
+    const HeadTurn head = HeadTurnAt(track, t, timeline.blend, a);
+    double rot[9] = {head.yaw, head.pitch, head.roll, eye_yaw, eye_pitch, 0, eye_yaw, eye_pitch, 0};
     for (double r : rot) out += "," + W(r);
     out += "\n";
   }

@@ -17,14 +17,6 @@ const std::vector<int>& OpenFaceIntensityAus() {
 
 namespace {
 
-// Max over every side of `au` at time t (0 if the track has no such channel).
-double FaceValue(const Track& track, int au, double t, Blend blend) {
-  double v = 0;
-  for (const Channel& channel : track.channels)
-    if (channel.au == au) v = std::max(v, EvaluateChannel(channel, t, blend));
-  return std::clamp(v, 0.0, 1.0);
-}
-
 bool HasSides(int au) { return au != 17 && au != 23 && au != 25 && au != 26 && au != 45; }
 
 }  // namespace
@@ -79,10 +71,11 @@ std::string ExportOpenFaceCsv(const Timeline& input, int track_index, const Open
   int frames = timeline.frame_count();
   for (int i = 0; i < frames; ++i) {
     double t = i / timeline.fps;
-    auto v = [&](int au) { return FaceValue(track, au, t, timeline.blend); };
+    auto v = [&](int au) { return MaxAuValue(track, au, t, timeline.blend); };
     // Camera axes as OpenFace's: x to the image's right (the subject's left), y down, z away from
     // the camera; R = Rx Ry Rz turns the face, which looks along -z when all three are 0.
-    double rx = (v(54) - v(53)) * a.head_pitch, ry = (v(52) - v(51)) * a.head_yaw, rz = (v(55) - v(56)) * a.head_roll;
+    const HeadTurn head = HeadTurnAt(track, t, timeline.blend, a);
+    double rx = head.pitch, ry = -head.yaw, rz = head.roll;
     // Gaze is in camera coordinates too, so the head turn carries the eyes with it.
     double gx = (v(61) - v(62)) * a.eye_yaw - ry, gy = (v(64) - v(63)) * a.eye_pitch + rx;
     double dx = std::tan(gx), dy = std::tan(gy), n = std::sqrt(dx * dx + dy * dy + 1);

@@ -654,18 +654,13 @@ RigResult AnimateRig(const Timeline& input, const std::string& file_bytes, const
       }
     }
     if (animate_head) {
-      auto v = [&](int au) {
-        double out = 0;
-        for (const Channel& c : track.channels)
-          if (c.au == au) out = std::max(out, value(c));
-        return out;
-      };
+      const interop::HeadTurn h = interop::HeadTurnAt(track, t, timeline.blend, a);
       // glTF's scene: +Y up, the front faces +Z, so the character's left is +X. Turning left
       // (AU51) is +yaw about Y, looking down (AU54) is +pitch about X, tilting to the left
       // shoulder (AU55) is -roll about Z; the angles are the Live Link export's.
-      Eigen::Quaterniond turn = Eigen::AngleAxisd((v(51) - v(52)) * a.head_yaw, Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd((v(54) - v(53)) * a.head_pitch, Eigen::Vector3d::UnitX()) *
-                                Eigen::AngleAxisd(-(v(55) - v(56)) * a.head_roll, Eigen::Vector3d::UnitZ());
+      Eigen::Quaterniond turn = Eigen::AngleAxisd(h.yaw, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(h.pitch, Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(-h.roll, Eigen::Vector3d::UnitZ());
       // The turn about the scene's axes, in the joint's parent frame, then the joint's rest.
       Eigen::Quaterniond q = (parent_world.inverse() * turn * parent_world * rest).normalized();
       if (q.dot(previous) < 0) q.coeffs() = -q.coeffs();  // The short way between keys.

@@ -22,6 +22,18 @@ struct LiveLinkAngles {
   double eye_pitch = 0.4363;   // 25 degrees
 };
 
+// The value of `au` at time `t` over all its sides: the largest of the track's channels of that
+// AU, clamped to [0, 1]; 0 when the track has none.
+double MaxAuValue(const Track& track, int au, double t, Blend blend);
+
+// The head's turn at time `t` in radians, as the Live Link export writes it (LiveLinkAngles):
+// yaw = (AU51 - AU52) x head_yaw, pitch = (AU54 - AU53) x head_pitch, roll = (AU55 - AU56) x
+// head_roll, each AU by MaxAuValue. The OpenFace and glTF rig exports turn these into their axes.
+struct HeadTurn {
+  double yaw = 0, pitch = 0, roll = 0;
+};
+HeadTurn HeadTurnAt(const Track& track, double t, Blend blend, const LiveLinkAngles& angles);
+
 // Header "frame,time," + the 52 camelCase ARKit names (LiveLinkShapeOrder order); one row per
 // timeline frame, weights with 6 decimals.
 std::string ExportArkitCsv(const Timeline& timeline, int track, const ArkitMapping& mapping);
