@@ -41,8 +41,8 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// nlohmann's parse errors quote the bytes last read, which may be any bytes of the file: those
-// outside ASCII are written as \xNN so that the message stays valid UTF-8.
+// nlohmann's parse errors and tinygltf's messages quote bytes of the file, which may be any bytes:
+// those outside ASCII are written as \xNN so that the message stays valid UTF-8.
 std::string EscapeBytes(const std::string& text) {
   std::string out;
   for (unsigned char c : text) out += c < 0x80 ? std::string(1, char(c)) : fmt::format("\\x{:02X}", c);
@@ -242,9 +242,10 @@ bool WriteWholeFile(std::string* err, const std::string&, const std::vector<unsi
   return false;
 }
 
-// tinygltf's messages end in newlines and may repeat; the first line is the reason.
+// tinygltf's messages end in newlines and may repeat; the first line is the reason. They quote
+// URIs after percent-decoding, which can be any bytes, so they are escaped as the parser's are.
 std::string FirstLine(const std::string& text) {
-  std::string line = text.substr(0, text.find('\n'));
+  std::string line = EscapeBytes(text.substr(0, text.find('\n')));
   while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
   return line.empty() ? std::string("the glTF library could not read it") : line;
 }
