@@ -21,27 +21,9 @@ using gltf_test::ReadU32;
 
 using nlohmann::json;
 
-// AU12 on both sides rising 0 -> 1 over one second and the jaw (a rotation unit) opening to 0.5
-// and closing again, at 10 fps.
+// gltf_test::SmileAndJawTimeline, sampled.
 Timeline SmallTimeline() {
-  Timeline timeline;
-  timeline.source = "small.mien";
-  timeline.fps = 10;
-  timeline.duration = 1.0;
-  Track track;
-  track.speaker = "Ann";
-  for (Side side : {Side::Left, Side::Right}) {
-    Channel channel;
-    channel.au = 12;
-    channel.side = side;
-    channel.curves.push_back({0, {{0.0, 0.0}, {1.0, 1.0}}});
-    track.channels.push_back(channel);
-  }
-  Channel jaw;
-  jaw.au = 26;
-  jaw.curves.push_back({1, {{0.0, 0.0}, {0.5, 0.5}, {1.0, 0.0}}});
-  track.channels.push_back(jaw);
-  timeline.tracks.push_back(track);
+  Timeline timeline = gltf_test::SmileAndJawTimeline("small.mien");
   SampleTimeline(timeline);
   return timeline;
 }

@@ -112,23 +112,8 @@ const std::vector<std::string> kNames = {"jawOpen", "ARKit_mouthSmile_L", "blend
 // left) up to 1 at 0.5 s, and AU9 (noseSneer, which the rig lacks), at 10 fps; its source an
 // absolute path.
 Timeline SmallTimeline() {
-  Timeline timeline;
-  timeline.source = "/home/someone/projects/secret/talk.mien";
-  timeline.fps = 10;
-  timeline.duration = 1.0;
-  Track track;
-  track.speaker = "Ann";
-  for (Side side : {Side::Left, Side::Right}) {
-    Channel channel;
-    channel.au = 12;
-    channel.side = side;
-    channel.curves.push_back({0, {{0.0, 0.0}, {1.0, 1.0}}});
-    track.channels.push_back(channel);
-  }
-  Channel jaw;
-  jaw.au = 26;
-  jaw.curves.push_back({1, {{0.0, 0.0}, {0.5, 0.5}, {1.0, 0.0}}});
-  track.channels.push_back(jaw);
+  Timeline timeline = gltf_test::SmileAndJawTimeline("/home/someone/projects/secret/talk.mien");
+  Track& track = timeline.tracks[0];
   Channel turn;
   turn.au = 51;
   turn.curves.push_back({2, {{0.0, 0.0}, {0.5, 1.0}, {1.0, 0.0}}});
@@ -138,7 +123,6 @@ Timeline SmallTimeline() {
   sneer.side = Side::Left;
   sneer.curves.push_back({3, {{0.0, 0.0}, {1.0, 0.5}}});
   track.channels.push_back(sneer);
-  timeline.tracks.push_back(track);
   return timeline;
 }
 

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "mien/timeline/timeline.h"
+
 namespace mien::gltf_test {
 
 // `bytes` in standard base64 with padding.
@@ -54,6 +56,30 @@ inline uint32_t ReadU32(const std::string& bytes, size_t at) {
   uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = v << 8 | uint8_t(bytes[at + size_t(i)]);
   return v;
+}
+
+// One track ("Ann") at 10 fps over one second, from `source`: AU12 on both sides rising 0 -> 1 and
+// the jaw (AU26, a rotation unit) opening to 0.5 and closing again; not yet sampled.
+inline Timeline SmileAndJawTimeline(const std::string& source) {
+  Timeline timeline;
+  timeline.source = source;
+  timeline.fps = 10;
+  timeline.duration = 1.0;
+  Track track;
+  track.speaker = "Ann";
+  for (Side side : {Side::Left, Side::Right}) {
+    Channel channel;
+    channel.au = 12;
+    channel.side = side;
+    channel.curves.push_back({0, {{0.0, 0.0}, {1.0, 1.0}}});
+    track.channels.push_back(channel);
+  }
+  Channel jaw;
+  jaw.au = 26;
+  jaw.curves.push_back({1, {{0.0, 0.0}, {0.5, 0.5}, {1.0, 0.0}}});
+  track.channels.push_back(jaw);
+  timeline.tracks.push_back(track);
+  return timeline;
 }
 
 }  // namespace mien::gltf_test
