@@ -98,17 +98,7 @@ std::vector<bool> ClosureFrames(const VisemeTable& table, const MouthCurves& mou
 // those keys, so that samples and curve agree exactly wherever the timeline is read.
 std::vector<Key> ThinKeys(std::vector<double>& values, double fps, const std::vector<bool>& keep) {
   std::vector<Key> keys = SimplifyKeys(values, fps, kSpeechKeyTolerance, keep);
-  // EvaluateCurve(keys, i / fps) for every frame, walking the keys with the frames instead of
-  // searching them per frame (at 1 fps nearly every frame is a key, and there are hours of them).
-  size_t next = 0;  // The first key later than the frame's time, as EvaluateCurve's upper_bound.
-  for (size_t i = 0; i < values.size(); ++i) {
-    const double t = static_cast<double>(i) / fps;
-    while (next < keys.size() && !(t < keys[next].time)) ++next;
-    if (keys.empty() || t < keys.front().time || t > keys.back().time) values[i] = 0.0;
-    else if (next == keys.size()) values[i] = keys.back().value;
-    else if (next == 0) values[i] = keys.front().value;
-    else values[i] = EaseBetween(keys[next - 1], keys[next], t);
-  }
+  EvaluateCurveAtFrames(keys, fps, values);  // At 1 fps nearly every frame is a key, for hours.
   return keys;
 }
 

@@ -57,21 +57,41 @@ std::string TimelineBoundsProblem(const Timeline& timeline) {
 
 const char* BlendName(Blend blend) { return blend == Blend::Max ? "max" : "sum"; }
 
-double EvaluateCurve(const Curve& curve, double t) {
-  const std::vector<Key>& keys = curve.keys;
-  if (keys.empty() || t < keys.front().time || t > keys.back().time) return 0.0;
-  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Key& k) { return x < k.time; });
-  if (it == keys.end()) return keys.back().value;
-  if (it == keys.begin()) return keys.front().value;
-  return EaseBetween(*(it - 1), *it, t);
-}
+namespace {
 
+// The eased value between two consecutive keys at t, k0.time <= t < k1.time.
 double EaseBetween(const Key& k0, const Key& k1, double t) {
   double span = k1.time - k0.time;
   if (span <= 0) return k1.value;
   double u = (t - k0.time) / span;
   double s = u * u * (3.0 - 2.0 * u);
   return k0.value + (k1.value - k0.value) * s;
+}
+
+// The curve's value at t, given `next`, the index of its first key later than t (upper_bound):
+// the rules of EvaluateCurve, shared by the search and the frame walk.
+double ValueAt(const std::vector<Key>& keys, size_t next, double t) {
+  if (keys.empty() || t < keys.front().time || t > keys.back().time) return 0.0;
+  if (next == keys.size()) return keys.back().value;
+  if (next == 0) return keys.front().value;
+  return EaseBetween(keys[next - 1], keys[next], t);
+}
+
+}  // namespace
+
+double EvaluateCurve(const Curve& curve, double t) {
+  const std::vector<Key>& keys = curve.keys;
+  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Key& k) { return x < k.time; });
+  return ValueAt(keys, static_cast<size_t>(it - keys.begin()), t);
+}
+
+void EvaluateCurveAtFrames(const std::vector<Key>& keys, double fps, std::vector<double>& values) {
+  size_t next = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double t = static_cast<double>(i) / fps;
+    while (next < keys.size() && !(t < keys[next].time)) ++next;
+    values[i] = ValueAt(keys, next, t);
+  }
 }
 
 std::vector<Key> SimplifyKeys(const std::vector<double>& values, double fps, double tolerance,

@@ -125,9 +125,10 @@ int FindTrack(const Timeline& timeline, const std::string& spec);
 
 // Value of one curve at time t, by the easing documented on Curve.
 double EvaluateCurve(const Curve& curve, double t);
-// The eased value between two consecutive keys at t, k0.time <= t < k1.time: what EvaluateCurve
-// gives there, for a caller that walks a curve's keys in time order instead of searching them.
-double EaseBetween(const Key& k0, const Key& k1, double t);
+// EvaluateCurve of a curve with `keys` at every frame time i / fps, i = 0 .. values.size() - 1,
+// written into `values`: the same values, with the keys walked once in time order instead of
+// searched per frame.
+void EvaluateCurveAtFrames(const std::vector<Key>& keys, double fps, std::vector<double>& values);
 // How far the speech channels' thinned keys may stray from the dense curve they replace, in
 // intensity: half of an 8-bit step (1/510), so a consumer that quantises to 8 bits (a PNG, a
 // byte weight) rounds the thinned and the dense value at most one step apart, and one step of
