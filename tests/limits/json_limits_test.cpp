@@ -105,6 +105,47 @@ TEST(TimelineJsonLimits, FpsAndDurationBounds) {
   EXPECT_EQ(error, "timeline: 'duration' must be in [0, 86400] seconds");
 }
 
+// A channel without "samples" is sampled by the reader: what it may compute is bounded by the
+// document's size (2^18 + 4 per byte), so a few bytes never become gigabytes (libFuzzer found 116
+// bytes naming one channel for 12 hours at 1000 fps: 43 M samples, and 13 GB of OpenFace CSV).
+TEST(TimelineJsonLimits, SamplesLeftToComputeAreBoundedByTheDocumentSize) {
+  // `channels` channels without samples at 512 fps (frame times exact in binary) for `frames`
+  // frames, padded with spaces to `size` bytes.
+  auto doc = [](long long frames, int channels, size_t size) {
+    std::string list;
+    for (int i = 0; i < channels; ++i) list += fmt::format(R"({}{{"au":{},"curves":[]}})", i ? "," : "", i + 1);
+    std::string text = fmt::format(
+        R"({{"format":"mien-timeline","version":1,"fps":512,"duration":{},"tracks":[{{"channels":[{}]}}]}})",
+        static_cast<double>(frames - 1) / 512.0, list);
+    EXPECT_LE(text.size(), size);
+    return text + std::string(size - std::min(size, text.size()), ' ');
+  };
+  Timeline timeline;
+  std::string error;
+  for (int channels : {1, 2, 3, 7}) {
+    SCOPED_TRACE(channels);
+    const size_t size = 300;
+    const long long limit = (1 << 18) + 4 * 300;
+    ASSERT_EQ(ComputedSampleLimit(size), limit);
+    const long long frames = limit / channels;  // The most frames within the limit.
+    EXPECT_TRUE(TimelineFromJson(doc(frames, channels, size), timeline, error)) << error;
+    EXPECT_EQ(timeline.frame_count(), frames);
+    EXPECT_FALSE(TimelineFromJson(doc(frames + 1, channels, size), timeline, error));
+    EXPECT_EQ(error,
+              fmt::format("timeline: {} frames x {} channels without 'samples' is more than the {} samples a "
+                          "document of 300 bytes may leave to be computed (2^18 + 4 per byte); write their samples",
+                          frames + 1, channels, limit));
+    // The bound grows with the document: the same timeline `channels` bytes longer reads.
+    EXPECT_TRUE(TimelineFromJson(doc(frames + 1, channels, size + static_cast<size_t>(channels)), timeline, error))
+        << error;
+  }
+  // The 12-hour document the fuzzer found is refused before any sample is made.
+  const std::string found =
+      R"({"format":"mien-timeline","version":1,"fps":1000,"duration":43200,"tracks":[{"channels":[{"au":1,"curves":[]}]}]})";
+  EXPECT_FALSE(TimelineFromJson(found, timeline, error));
+  EXPECT_EQ(error.substr(0, 59), "timeline: 43200001 frames x 1 channels without 'samples' is");
+}
+
 // An entry's timing is bounded as in a .mien definition: [0, 3600] s; past it, refused at the
 // entry before the compiler plans samples for it (1e6 s once asked for gigabytes).
 TEST(DictionaryJsonLimits, TimingIsAtMostAnHour) {

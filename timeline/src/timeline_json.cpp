@@ -394,6 +394,21 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
   if (static_cast<double>(frames) * static_cast<double>(channel_count) > kMaxSamples)
     return reader.Fail(fmt::format("timeline: {} frames x {} channels is more than the limit of {} samples", frames,
                                    channel_count, static_cast<long long>(kMaxSamples)));
+  // A channel without "samples" is sampled here from its curves: a 100-byte document naming one
+  // channel for 12 hours at 1000 fps would make 43 M samples (350 MB, and 13 GB of OpenFace CSV)
+  // out of nothing (libFuzzer). The samples it makes are bounded by the document's own size.
+  size_t computed_channels = 0;
+  for (const json& t : *tracks) {
+    for (const char* key : {"channels", "speech"})
+      if (auto c = t.find(key); t.is_object() && c != t.end() && c->is_array())
+        for (const json& channel : *c) computed_channels += channel.is_object() && !channel.contains("samples");
+  }
+  const double computed_limit = ComputedSampleLimit(text.size());
+  if (static_cast<double>(frames) * static_cast<double>(computed_channels) > computed_limit)
+    return reader.Fail(fmt::format(
+        "timeline: {} frames x {} channels without 'samples' is more than the {} samples a document of {} bytes "
+        "may leave to be computed (2^18 + 4 per byte); write their samples",
+        frames, computed_channels, static_cast<long long>(computed_limit), text.size()));
   for (size_t ti = 0; ti < tracks->size(); ++ti) {
     const json& t = (*tracks)[ti];
     std::string where = fmt::format("tracks[{}]", ti);

@@ -2,6 +2,7 @@
 // the formats other tools read (docs/interop.md); with `--rig FILE`, gltf/glb animate the user's own
 // glTF rig instead of the built-in face; `mien export --list-formats` prints every format mien
 // reads and writes (interop/include/mien/interop/formats.def).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -44,6 +45,13 @@ std::optional<interop::ArkitMapping> LoadMapping(const std::string& path, const 
 }
 
 namespace {
+
+// How many values (rows x columns) a per-frame export of a timeline file of `timeline_bytes` may
+// write: 2^22 plus 4 per byte, so that what is written stays in proportion to what was read (a
+// compiled timeline carries at least one sample of two bytes per frame and channel).
+double ExportValueLimit(size_t timeline_bytes) {
+  return static_cast<double>(1 << 22) + 4.0 * static_cast<double>(timeline_bytes);
+}
 
 class ExportCommand : public Command {
  public:
@@ -127,6 +135,8 @@ class ExportCommand : public Command {
       return kExitUsage;
     }
     const interop::FormatInfo* format = interop::FindFormat("export", "out", format_);
+    if (format && !WithinValueLimit(*format, timeline, sources.file(*file).text().size(), diagnostics))
+      return kExitInputError;
     switch (format ? format->id : interop::FormatId::TimelineOut) {
       case interop::FormatId::OpenFaceOut: {
         interop::OpenFaceOptions options;
@@ -257,6 +267,31 @@ class ExportCommand : public Command {
     return Write(output_, result.bytes, diagnostics);
   }
 #endif
+
+  // The per-frame formats write a row of values for every frame, whatever the timeline holds: a
+  // few hundred bytes of keyed timeline could ask for gigabytes of CSV. Refuses (E0705, before
+  // any work) more than ExportValueLimit values for the timeline file's size.
+  bool WithinValueLimit(const interop::FormatInfo& format, const Timeline& timeline, size_t timeline_bytes,
+                        Diagnostics& diagnostics) {
+    double rows = timeline.frame_count(), columns = 0;
+    switch (format.id) {
+      case interop::FormatId::OpenFaceOut: columns = static_cast<double>(interop::OpenFaceColumns().size()); break;
+      case interop::FormatId::ArkitOut: columns = 1 + interop::kArkitShapeCount; break;
+      case interop::FormatId::LiveLinkOut:
+        rows = std::floor(timeline.duration * fps_ + 1e-9) + 1;
+        columns = 2 + interop::kArkitShapeCount + 9;
+        break;
+      default: return true;  // BML and glTF write keys, not frames.
+    }
+    const double limit = ExportValueLimit(timeline_bytes);
+    if (rows * columns <= limit) return true;
+    diagnostics.EmitForPath(
+        DiagKind::OutputTooLarge, output_,
+        fmt::format("--format {} would write {} rows x {} values, more than the {} values a timeline file of {} bytes "
+                    "may be exported to (2^22 + 4 per byte, docs/limits.md)",
+                    format_, rows, columns, static_cast<long long>(limit), timeline_bytes));
+    return false;
+  }
 
   // Names the channels of track `track` that the format leaves out (ExportChannelDropped, an error
   // with --strict); false when that made it an error, so nothing is written.
