@@ -26,6 +26,7 @@ add_executable(compiler_tests
   base/sarif_test.cpp
   base/file_io_test.cpp
   base/json_sax_test.cpp
+  base/base64_test.cpp
   syntax/parse_test.cpp
   timeline/timeline_test.cpp
   compiler/instances_test.cpp

@@ -45,15 +45,6 @@ std::vector<T> DecodeArray(const json& b64) {
   return out;
 }
 
-TEST(PreviewBase64, Rfc4648Vectors) {
-  // RFC 4648, section 10.
-  const char* in[] = {"", "f", "fo", "foo", "foob", "fooba", "foobar"};
-  const char* out[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=", "Zm9vYmFy"};
-  for (int i = 0; i < 7; ++i) EXPECT_EQ(Base64(in[i], std::strlen(in[i])), out[i]) << in[i];
-  const unsigned char high[] = {0xff, 0xfe, 0xfd};
-  EXPECT_EQ(Base64(high, 3), "//79");
-}
-
 TEST(PreviewPage, ReplacesEachMarkerLineWholeAndDropsOneTrailingNewline) {
   std::string page, error;
   ASSERT_TRUE(AssemblePage("a\n  /*@@MIEN:x@@*/ tail\nb\n@@MIEN:y@@\n", {{"x", "X1\nX2\n\n"}, {"y", "Y"}}, page, error))

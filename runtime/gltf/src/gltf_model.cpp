@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mien/base/base64.h"
+
 namespace mien::runtime::gltf_internal {
 
 BufferBuilder::BufferBuilder(tinygltf::Model& model, int buffer) : model_(model), buffer_(buffer) {
@@ -80,30 +82,6 @@ int BufferBuilder::AddAccessor(int view, int component, size_t count, int type, 
   accessor.maxValues = std::move(hi);
   model_.accessors.push_back(std::move(accessor));
   return int(model_.accessors.size()) - 1;
-}
-
-std::string Base64(const unsigned char* bytes, size_t size) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < size; i += 3) {
-    uint32_t n = uint32_t(bytes[i]) << 16 | uint32_t(bytes[i + 1]) << 8 | bytes[i + 2];
-    for (int shift = 18; shift >= 0; shift -= 6) out += kAlphabet[(n >> shift) & 63];
-  }
-  if (i + 1 == size) {
-    uint32_t n = uint32_t(bytes[i]) << 16;
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == size) {
-    uint32_t n = uint32_t(bytes[i]) << 16 | uint32_t(bytes[i + 1]) << 8;
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += kAlphabet[(n >> 6) & 63];
-    out += '=';
-  }
-  return out;
 }
 
 namespace {

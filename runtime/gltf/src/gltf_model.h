@@ -34,9 +34,6 @@ class BufferBuilder {
   int buffer_;
 };
 
-// Standard base64 of `size` bytes (RFC 4648, with padding), for data URIs.
-std::string Base64(const unsigned char* bytes, size_t size);
-
 // tinygltf's image loader for reading a rig: nothing is decoded; an image read from a data URI
 // keeps its bytes (written back as they were), one in a buffer view stays there.
 bool KeepImageBytes(tinygltf::Image* image, const int index, std::string* error, std::string* warning, int width,

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "mien/base/base64.h"
 #include "mien/runtime/deform.h"
 #include "mien/runtime/head.h"
 
@@ -28,31 +29,6 @@ double Encoded(double bytes) { return std::ceil(bytes / 3) * 4; }
 json Range(const std::optional<ByteRange>& range) { return json::array({range->first, range->second}); }
 
 }  // namespace
-
-std::string Base64(const void* data, size_t size) {
-  static const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const unsigned char* p = static_cast<const unsigned char*>(data);
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < size; i += 3) {
-    uint32_t v = uint32_t(p[i]) << 16 | uint32_t(p[i + 1]) << 8 | p[i + 2];
-    for (int k = 3; k >= 0; --k) out += kAlphabet[(v >> (6 * k)) & 63];
-  }
-  if (i + 1 == size) {
-    uint32_t v = uint32_t(p[i]) << 16;
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == size) {
-    uint32_t v = uint32_t(p[i]) << 16 | uint32_t(p[i + 1]) << 8;
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += kAlphabet[(v >> 6) & 63];
-    out += '=';
-  }
-  return out;
-}
 
 bool DefaultHeadParts(const runtime::Mesh& mesh, std::vector<std::string>& roles, std::vector<uint8_t>& triangle_parts,
                       std::string& error) {

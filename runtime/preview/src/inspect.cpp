@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "mien/base/base64.h"
 #include "mien/preview/bundle.h"
 #include "mien/runtime/inspect.h"
 

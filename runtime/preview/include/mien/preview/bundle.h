@@ -74,7 +74,4 @@ bool DefaultHeadParts(const runtime::Mesh& mesh, std::vector<std::string>& roles
 bool MakeBundle(const BundleInput& input, const std::string& output_name, std::string& json, BundleSummary& summary,
                 Diagnostics& diagnostics);
 
-// Standard base64 (RFC 4648, with '=' padding) of `size` bytes.
-std::string Base64(const void* data, size_t size);
-
 }  // namespace mien::preview
