@@ -1,6 +1,6 @@
 // Shared set-up of the preview tests: where the npm packages are, and the synthetic page built
 // once per test file in a fresh temporary folder.
-import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { assembleFromFiles } from '../../tools/preview/assemble.mjs';
@@ -20,9 +20,11 @@ export function browserMissing() {
   return null;
 }
 
-// Writes the synthetic bundle's page (and any variant's) into a fresh folder.
+// Writes the synthetic bundle's page (and any variant's) into a fresh folder, removed when the
+// test process exits (each is about 16 MB: three.js inlined into every page).
 export function buildPages(variants = {}) {
   const dir = mkdtempSync(join(tmpdir(), 'mien-preview-test-'));
+  process.on('exit', () => rmSync(dir, { recursive: true, force: true }));
   const pages = {};
   for (const [name, edit] of Object.entries({ synthetic: (b) => b, ...variants })) {
     const b = makeBundle();
