@@ -299,11 +299,9 @@ CompileResult CompileText(const std::string& path, std::string text, const Compi
     double channels = SpeechChannelCount(script, speech.phones, table, result.timeline);
     for (const Track& track : result.timeline.tracks)
       channels += static_cast<double>(track.channels.size() + track.speech.size() + track.visemes.size());
-    const int frames = result.timeline.frame_count();
-    if (static_cast<double>(frames) * channels > kMaxTimelineSamples)
-      result.bounds_problem = fmt::format("{} frames x {} channels is more than the limit of {} samples", frames,
-                                          channels, static_cast<long long>(kMaxTimelineSamples));
-    else AddSpeechChannels(script, speech.phones, speech.phone_alphabet, table, result.timeline);
+    result.bounds_problem = SampleCountProblem(result.timeline.frame_count(), channels);
+    if (result.bounds_problem.empty())
+      AddSpeechChannels(script, speech.phones, speech.phone_alphabet, table, result.timeline);
   }
   result.produced = true;
   return result;

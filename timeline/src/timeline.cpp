@@ -48,11 +48,13 @@ std::string TimelineBoundsProblem(const Timeline& timeline) {
   double channels = 0;
   for (const Track& track : timeline.tracks)
     channels += static_cast<double>(track.channels.size() + track.speech.size() + track.visemes.size());
-  const int frames = timeline.frame_count();
-  if (static_cast<double>(frames) * channels > kMaxTimelineSamples)
-    return fmt::format("{} frames x {} channels is more than the limit of {} samples", frames, channels,
-                       static_cast<long long>(kMaxTimelineSamples));
-  return "";
+  return SampleCountProblem(timeline.frame_count(), channels);
+}
+
+std::string SampleCountProblem(double frames, double channels) {
+  if (frames * channels <= kMaxTimelineSamples) return "";
+  return fmt::format("{} frames x {} channels is more than the limit of {} samples", frames, channels,
+                     static_cast<long long>(kMaxTimelineSamples));
 }
 
 const char* BlendName(Blend blend) { return blend == Blend::Max ? "max" : "sum"; }

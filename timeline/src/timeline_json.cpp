@@ -384,16 +384,15 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
   auto tracks = doc.find("tracks");
   if (tracks == doc.end() || !tracks->is_array()) return reader.Fail("timeline: 'tracks' must be an array");
   const int frames = timeline.frame_count();
-  // Samples are materialised per channel: bound frames x channels before allocating any.
-  constexpr double kMaxSamples = 1 << 26;
+  // Samples are materialised per channel: bound frames x channels (as TimelineBoundsProblem does,
+  // counted from the document) before allocating any.
   size_t channel_count = 0;
   for (const json& t : *tracks) {
     for (const char* key : {"channels", "speech", "visemes"})
       if (auto c = t.find(key); t.is_object() && c != t.end() && c->is_array()) channel_count += c->size();
   }
-  if (static_cast<double>(frames) * static_cast<double>(channel_count) > kMaxSamples)
-    return reader.Fail(fmt::format("timeline: {} frames x {} channels is more than the limit of {} samples", frames,
-                                   channel_count, static_cast<long long>(kMaxSamples)));
+  if (std::string problem = SampleCountProblem(frames, static_cast<double>(channel_count)); !problem.empty())
+    return reader.Fail("timeline: " + problem);
   // A channel without "samples" is sampled here from its curves: a 100-byte document naming one
   // channel for 12 hours at 1000 fps would make 43 M samples (350 MB, and 13 GB of OpenFace CSV)
   // out of nothing (libFuzzer). The samples it makes are bounded by the document's own size.

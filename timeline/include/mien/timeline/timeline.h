@@ -118,6 +118,10 @@ constexpr double kMaxTimelineSamples = 1 << 26;
 // clause ("'duration' is 1e+07 s; it must be in [0, 86400] seconds"). A writer checks it first, so
 // that it never writes what the readers refuse.
 std::string TimelineBoundsProblem(const Timeline& timeline);
+// The frames x channels part of those bounds, for a caller that counts channels before making
+// them: "" within kMaxTimelineSamples, else the clause ("6000001 frames x 12 channels is more than
+// the limit of 67108864 samples").
+std::string SampleCountProblem(double frames, double channels);
 
 // Index of the track `spec` names: a speaker name first, then a 0-based index; an empty spec is
 // track 0. -1 when none matches (or the timeline has no track).
