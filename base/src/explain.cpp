@@ -125,6 +125,15 @@ const Explanation kExplanations[] = {
      "A silent beat ([pause 2s]) lengthens the silence before the next word. Words timed by a timing "
      "file come from a recording, which a beat cannot lengthen, so the beat is ignored.",
      "@timing \"line1.TextGrid\"\nWell [pause 2s] no.", "Remove the beat, or leave the silence in the recording."},
+    {DiagKind::PhonesByLetters,
+     "A timing file that times words only (a TextGrid without a phones tier, Gentle, a JSON word "
+     "list) gets its phones from espeak-ng, which says the script and whose phonemes are fitted into "
+     "the file's words. Saying it costs about 0.35 ms a word, so by default espeak-ng does this for at "
+     "most 4,000 words (about 25 minutes of speech, 1.4 s); --speech espeak raises that to the 10,000 "
+     "words espeak-ng says in one take. Past the limit the letter rules place the phones.",
+     "@timing \"interview.TextGrid\"\n(a script of 5,000 words)",
+     "Nothing, if the letter rules' phones are good enough; otherwise give a file with phones (a "
+     "TextGrid phones tier), pass --speech espeak, or split the script."},
     {DiagKind::GretaAuOutsideFacs,
      "Greta's face libraries use AU numbers that FACS does not define as face actions: 3 (a number FACS "
      "skips), 40 and 50 (FACS gross-behaviour codes), 47-49, and the eye-position codes 65-68, which are "

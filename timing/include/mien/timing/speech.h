@@ -33,6 +33,10 @@ constexpr int kMaxSpeechWpm = 450;
 
 // Longer scripts are not spoken (about an hour at 175 wpm, 150 MB of PCM): SpeechUnavailable.
 constexpr size_t kMaxSpeechWords = 10000;
+// By default (--speech auto) espeak-ng places the phones of a words-only timing file of at most
+// this many words (about 25 minutes, 1.4 s of synthesis); past it the letter rules do (N0408), so
+// that 1 MB of timing file is read in under 2 s. --speech espeak allows kMaxSpeechWords.
+constexpr size_t kMaxFittedSpeechWords = 4000;
 
 // Speech for a script: one time per Word token and the audio those times describe.
 struct SpeechSynthesis {
