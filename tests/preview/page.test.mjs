@@ -219,7 +219,16 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       document.getElementById('play').click();
       // No timer before sampling: Chromium may throttle a headless page's timers to about a
       // second, by which time the 2 s of timeline at 2x are over (fresh-clone runs, 2026-12-17).
-      const s = await sample();
+      let s = await sample();
+      // The first play can see no frame at all while the audio plays: under a loaded test stage
+      // the audio started late and its 1 s was over within one frame (a fresh-clone run,
+      // 2026-12-18). Up to two more plays from the start, by the API; each is judged the same.
+      out.plays = 1;
+      while (s.length < 2 && out.plays < 3) {
+        m.pause(); m.seek(0); m.play();
+        s = await sample();
+        out.plays += 1;
+      }
       const [first, last] = [s[0], s[s.length - 1]];
       out.samples = s.length;
       out.fps = s.length > 1 ? (s.length - 1) / ((last[0] - first[0]) / 1000) : 0;
@@ -238,10 +247,10 @@ test('playback follows the audio clock, runs at the chosen speed and loops the s
       return out;
     },
   });
-  const { samples, fps, rate, lag, audioRate, looped } = log.evaluated;
-  console.log(`playing at 2x: ${fps.toFixed(1)} frames/s, page time advances ${rate.toFixed(2)} s/s, audio ahead of the face by ${(1000 * lag).toFixed(0)} ms`);
+  const { samples, fps, rate, lag, audioRate, looped, plays } = log.evaluated;
+  console.log(`playing at 2x (play ${plays} of at most 3): ${fps.toFixed(1)} frames/s, page time advances ${rate.toFixed(2)} s/s, audio ahead of the face by ${(1000 * lag).toFixed(0)} ms`);
   assert.equal(audioRate, 2);
-  assert.ok(samples >= 2, `only ${samples} animation frame(s) while 1 s of timeline played at 2x`);
+  assert.ok(samples >= 2, `only ${samples} animation frame(s) while 1 s of timeline played at 2x, in each of ${plays} plays`);
   // The face takes its time from the audio once per frame, so it trails the audio by up to one
   // frame of the software renderer (6 frames/s measured at 512x512 under SwiftShader on 2 cores);
   // the rate, from two readings, cancels that lag out.
