@@ -386,22 +386,21 @@ bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& 
   const int frames = timeline.frame_count();
   // Samples are materialised per channel: bound frames x channels (as TimelineBoundsProblem does,
   // counted from the document) before allocating any.
-  size_t channel_count = 0;
-  for (const json& t : *tracks) {
-    for (const char* key : {"channels", "speech", "visemes"})
-      if (auto c = t.find(key); t.is_object() && c != t.end() && c->is_array()) channel_count += c->size();
-  }
-  if (std::string problem = SampleCountProblem(frames, static_cast<double>(channel_count)); !problem.empty())
-    return reader.Fail("timeline: " + problem);
   // A channel without "samples" is sampled here from its curves: a 100-byte document naming one
   // channel for 12 hours at 1000 fps would make 43 M samples (350 MB, and 13 GB of OpenFace CSV)
   // out of nothing (libFuzzer). The samples it makes are bounded by the document's own size.
-  size_t computed_channels = 0;
+  size_t channel_count = 0, computed_channels = 0;
   for (const json& t : *tracks) {
-    for (const char* key : {"channels", "speech"})
-      if (auto c = t.find(key); t.is_object() && c != t.end() && c->is_array())
+    for (const char* key : {"channels", "speech", "visemes"}) {
+      auto c = t.find(key);
+      if (!t.is_object() || c == t.end() || !c->is_array()) continue;
+      channel_count += c->size();
+      if (std::string_view(key) != "visemes")  // Viseme curves stay keys.
         for (const json& channel : *c) computed_channels += channel.is_object() && !channel.contains("samples");
+    }
   }
+  if (std::string problem = SampleCountProblem(frames, static_cast<double>(channel_count)); !problem.empty())
+    return reader.Fail("timeline: " + problem);
   const double computed_limit = ComputedSampleLimit(text.size());
   if (static_cast<double>(frames) * static_cast<double>(computed_channels) > computed_limit)
     return reader.Fail(fmt::format(

@@ -165,25 +165,28 @@ TimedSpeech TimeWords(const std::vector<SpeechToken>& tokens, const TimingReques
   // A words-only file: the phonemes espeak-ng says for the script, fitted into the file's words.
   out.phone_alphabet = kPhonesArpabet;
 #ifdef MIEN_HAVE_ESPEAK
-  const bool asked = request.source == SpeechSource::Espeak;
-  const size_t most = asked ? kMaxSpeechWords : kMaxFittedSpeechWords;
-  if (request.source != SpeechSource::Text && out.words.size() > most) {
-    diagnostics.Emit(
-        DiagKind::PhonesByLetters, request.timing_range.valid() ? request.timing_range : SourceRange{},
-        fmt::format("{} times {} words, more than the {} whose phones espeak-ng places{}; the letter "
-                    "rules placed them",
-                    name, out.words.size(), most, asked ? " (in one take)" : " by default (--speech espeak: 10000)"));
-  } else if (request.source != SpeechSource::Text) {
-    SpeechVoice voice;
-    voice.name = request.voice;
-    voice.words_per_minute = request.words_per_minute;
-    voice.keep_samples = false;                  // Only the phones are fitted into the file's words.
-    Diagnostics ignored(diagnostics.sources());  // Without espeak-ng the letters place the phones.
-    SpeechSynthesis speech = SynthesizeSpeech(tokens, voice, ignored);
-    if (speech.ok && speech.words.size() == out.words.size()) {
-      out.phones = FitPhones(speech.phones, speech.words, out.words);
-      out.phone_alphabet = kPhonesEspeak;
-      return out;
+  if (request.source != SpeechSource::Text) {
+    const bool asked = request.source == SpeechSource::Espeak;
+    const size_t most = asked ? kMaxSpeechWords : kMaxFittedSpeechWords;
+    if (out.words.size() > most) {
+      diagnostics.Emit(DiagKind::PhonesByLetters, request.timing_range.valid() ? request.timing_range : SourceRange{},
+                       fmt::format("{} times {} words, more than the {} whose phones espeak-ng places{}; the letter "
+                                   "rules placed them",
+                                   name, out.words.size(), most,
+                                   asked ? std::string(" (in one take)")
+                                         : fmt::format(" by default (--speech espeak: {})", kMaxSpeechWords)));
+    } else {
+      SpeechVoice voice;
+      voice.name = request.voice;
+      voice.words_per_minute = request.words_per_minute;
+      voice.keep_samples = false;                  // Only the phones are fitted into the file's words.
+      Diagnostics ignored(diagnostics.sources());  // Without espeak-ng the letters place the phones.
+      SpeechSynthesis speech = SynthesizeSpeech(tokens, voice, ignored);
+      if (speech.ok && speech.words.size() == out.words.size()) {
+        out.phones = FitPhones(speech.phones, speech.words, out.words);
+        out.phone_alphabet = kPhonesEspeak;
+        return out;
+      }
     }
   }
 #endif

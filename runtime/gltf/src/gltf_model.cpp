@@ -84,6 +84,12 @@ int BufferBuilder::AddAccessor(int view, int component, size_t count, int type, 
   return int(model_.accessors.size()) - 1;
 }
 
+uint32_t ReadU32(const std::string& bytes, size_t at) {
+  uint32_t v = 0;
+  for (int i = 3; i >= 0; --i) v = v << 8 | uint8_t(bytes[at + size_t(i)]);
+  return v;
+}
+
 namespace {
 
 // tinygltf's image writer: an image is written back as it was read. One with a URI (an external
@@ -128,9 +134,7 @@ bool WriteModel(const tinygltf::Model& model, bool binary, std::string& bytes, s
   for (size_t c = 0; c < model.cameras.size(); ++c)
     if (model.cameras[c].type == "perspective" && !(model.cameras[c].perspective.zfar > 0)) infinite.push_back(c);
   const size_t at = binary ? 20 : 0;
-  const size_t length = binary ? (size_t(uint8_t(bytes[12])) | size_t(uint8_t(bytes[13])) << 8 |
-                                  size_t(uint8_t(bytes[14])) << 16 | size_t(uint8_t(bytes[15])) << 24)
-                               : bytes.size();
+  const size_t length = binary ? ReadU32(bytes, 12) : bytes.size();  // The JSON chunk's.
   // Only a document that can need a mend is parsed again: "null" appears in the JSON text of
   // every one with an empty object (and in some others, which are left as they were).
   if (!infinite.empty() || std::string_view(bytes).substr(at, length).find("null") != std::string_view::npos) {

@@ -34,6 +34,10 @@ class BufferBuilder {
   int buffer_;
 };
 
+// The little-endian uint32 at byte `at` of `bytes` (a GLB header or chunk field); at + 4 must be
+// at most bytes.size().
+uint32_t ReadU32(const std::string& bytes, size_t at);
+
 // tinygltf's image loader for reading a rig: nothing is decoded; an image read from a data URI
 // keeps its bytes (written back as they were), one in a buffer view stays there.
 bool KeepImageBytes(tinygltf::Image* image, const int index, std::string* error, std::string* warning, int width,
