@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@ namespace {
 
 const char* const kRotationColumns[] = {"HeadYaw",     "HeadPitch",   "HeadRoll",      "LeftEyeYaw",  "LeftEyePitch",
                                         "LeftEyeRoll", "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
+static_assert(2 + kArkitShapeCount + std::size(kRotationColumns) == kLiveLinkColumns);
 
 std::array<double, kArkitShapeCount> ShapesAt(const Timeline& timeline, const Track& track, const ArkitMapping& mapping,
                                               double t) {
@@ -129,6 +131,10 @@ HeadTurn HeadTurnAt(const Track& track, double t, Blend blend, const LiveLinkAng
   return {(v(51) - v(52)) * angles.head_yaw, (v(54) - v(53)) * angles.head_pitch, (v(55) - v(56)) * angles.head_roll};
 }
 
+long long LiveLinkFrameCount(const Timeline& timeline, int fps) {
+  return static_cast<long long>(std::floor(timeline.duration * fps + 1e-9)) + 1;
+}
+
 std::string LiveLinkTimecode(long long frame, int fps) {
   long long seconds = frame / fps;
   return fmt::format("{:02d}:{:02d}:{:02d}:{:02d}.000", seconds / 3600, seconds / 60 % 60, seconds % 60, frame % fps);
@@ -143,7 +149,7 @@ std::string ExportLiveLinkCsv(const Timeline& input, int track_index, const Arki
   for (const char* name : LiveLinkShapeOrder()) out += std::string(",") + name;
   for (const char* name : kRotationColumns) out += std::string(",") + name;
   out += "\n";
-  long long frames = static_cast<long long>(std::floor(timeline.duration * fps + 1e-9)) + 1;
+  const long long frames = LiveLinkFrameCount(timeline, fps);
   for (long long f = 0; f < frames; ++f) {
     double t = static_cast<double>(f) / fps;
     out += LiveLinkTimecode(f, fps) + ",61";

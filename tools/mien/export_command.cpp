@@ -2,7 +2,6 @@
 // the formats other tools read (docs/interop.md); with `--rig FILE`, gltf/glb animate the user's own
 // glTF rig instead of the built-in face; `mien export --list-formats` prints every format mien
 // reads and writes (interop/include/mien/interop/formats.def).
-#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -158,10 +157,9 @@ class ExportCommand : public Command {
                             diagnostics))
           return kExitInputError;
         if (livelink) return Write(output_, interop::ExportLiveLinkCsv(timeline, track, *mapping, fps_), diagnostics);
-        bool json = std::filesystem::path(output_).extension() == ".json";
         return Write(output_,
-                     json ? interop::ExportArkitJson(timeline, track, *mapping)
-                          : interop::ExportArkitCsv(timeline, track, *mapping),
+                     ArkitJson() ? interop::ExportArkitJson(timeline, track, *mapping)
+                                 : interop::ExportArkitCsv(timeline, track, *mapping),
                      diagnostics);
       }
       default: break;
@@ -268,6 +266,9 @@ class ExportCommand : public Command {
   }
 #endif
 
+  // --format arkit writes JSON to a .json output, else CSV.
+  bool ArkitJson() const { return std::filesystem::path(output_).extension() == ".json"; }
+
   // The per-frame formats write a row of values for every frame, whatever the timeline holds: a
   // few hundred bytes of keyed timeline could ask for gigabytes of CSV. Refuses (E0705, before
   // any work) more than ExportValueLimit values for the timeline file's size.
@@ -276,10 +277,12 @@ class ExportCommand : public Command {
     double rows = timeline.frame_count(), columns = 0;
     switch (format.id) {
       case interop::FormatId::OpenFaceOut: columns = static_cast<double>(interop::OpenFaceColumns().size()); break;
-      case interop::FormatId::ArkitOut: columns = 1 + interop::kArkitShapeCount; break;
+      case interop::FormatId::ArkitOut:
+        columns = ArkitJson() ? interop::kArkitJsonValuesPerFrame : interop::kArkitCsvColumns;
+        break;
       case interop::FormatId::LiveLinkOut:
-        rows = std::floor(timeline.duration * fps_ + 1e-9) + 1;
-        columns = 2 + interop::kArkitShapeCount + 9;
+        rows = static_cast<double>(interop::LiveLinkFrameCount(timeline, fps_));
+        columns = interop::kLiveLinkColumns;
         break;
       default: return true;  // BML and glTF write keys, not frames.
     }

@@ -34,6 +34,15 @@ struct HeadTurn {
 };
 HeadTurn HeadTurnAt(const Track& track, double t, Blend blend, const LiveLinkAngles& angles);
 
+// Values per frame (row) of each per-frame export, for bounding it before it is written: the
+// ARKit CSV's frame, time and 52 weights; the ARKit JSON's time and 52 weights; Live Link's
+// timecode, BlendShapeCount, 52 shapes and 9 rotations.
+constexpr int kArkitCsvColumns = 2 + kArkitShapeCount;
+constexpr int kArkitJsonValuesPerFrame = 1 + kArkitShapeCount;
+constexpr int kLiveLinkColumns = 2 + kArkitShapeCount + 9;
+// Rows of a Live Link export of `timeline` at `fps`: floor(duration x fps) + 1.
+long long LiveLinkFrameCount(const Timeline& timeline, int fps);
+
 // Header "frame,time," + the 52 camelCase ARKit names (LiveLinkShapeOrder order); one row per
 // timeline frame, weights with 6 decimals.
 std::string ExportArkitCsv(const Timeline& timeline, int track, const ArkitMapping& mapping);
