@@ -3,6 +3,8 @@
 // and every refusal a clean message.
 #include "mien/gltf/gltf_rig.h"
 
+#include "mien/base/base64.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -21,7 +23,6 @@
 namespace mien::runtime::rig_tests {
 namespace {
 
-using gltf_test::Base64;
 using gltf_test::DecodeBase64;
 using nlohmann::json;
 
@@ -102,7 +103,8 @@ json MakeRig(const std::vector<std::string>& names) {
   doc["animations"] = {{{"name", "Idle"},
                         {"samplers", {{{"input", a}, {"output", a + 1}, {"interpolation", "LINEAR"}}}},
                         {"channels", {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "rotation"}}}}}}}};
-  doc["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + Base64(bin)}}};
+  doc["buffers"] = {
+      {{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + Base64(bin.data(), bin.size())}}};
   return doc;
 }
 
@@ -467,7 +469,7 @@ TEST(RigExport, ImagesAndExternalBuffersAreCarriedThrough) {
   rig["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", png_at}, {"byteLength", png.size()}});
   rig["buffers"][0] = {{"byteLength", bin.size()}, {"uri", "avatar.bin"}};
   rig["images"] = {{{"uri", "textures/skin%20albedo.png"}},
-                   {{"uri", "data:image/png;base64," + Base64(png)}},
+                   {{"uri", "data:image/png;base64," + Base64(png.data(), png.size())}},
                    {{"bufferView", rig["bufferViews"].size() - 1}, {"mimeType", "image/png"}}};
   std::ofstream(dir / "avatar" / "avatar.bin", std::ios::binary) << bin;
   RigOptions options;

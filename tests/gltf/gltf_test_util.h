@@ -1,5 +1,6 @@
-// The glTF tests' byte helpers: base64 both ways and little-endian reads, written apart from the
-// exporter's own encoder so that the tests check its output independently.
+// The glTF tests' helpers: a base64 decoder and little-endian reads, written apart from the
+// exporter's so that the tests check its output independently (their inputs are encoded with
+// mien::Base64, which tests/base checks against RFC 4648), and the timeline both tests animate.
 #pragma once
 
 #include <cstdint>
@@ -8,25 +9,6 @@
 #include "mien/timeline/timeline.h"
 
 namespace mien::gltf_test {
-
-// `bytes` in standard base64 with padding.
-inline std::string Base64(const std::string& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8 | uint8_t(bytes[i + 2]);
-    for (int shift = 18; shift >= 0; shift -= 6) out += kAlphabet[(n >> shift) & 63];
-  }
-  if (i < bytes.size()) {
-    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16 | (i + 1 < bytes.size() ? uint32_t(uint8_t(bytes[i + 1])) << 8 : 0);
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
-}
 
 // The bytes of standard base64 `text`, up to its first character outside the alphabet.
 inline std::string DecodeBase64(const std::string& text) {
