@@ -106,7 +106,7 @@ TEST(TimelineJsonLimits, FpsAndDurationBounds) {
 }
 
 // A channel without "samples" is sampled by the reader: what it may compute is bounded by the
-// document's size (2^18 + 4 per byte), so a few bytes never become gigabytes (libFuzzer found 116
+// document's size (2^18 + 4 per byte), so a few bytes never become gigabytes (libFuzzer found 113
 // bytes naming one channel for 12 hours at 1000 fps: 43 M samples, and 13 GB of OpenFace CSV).
 TEST(TimelineJsonLimits, SamplesLeftToComputeAreBoundedByTheDocumentSize) {
   // `channels` channels without samples at 512 fps (frame times exact in binary) for `frames`
