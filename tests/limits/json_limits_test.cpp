@@ -108,6 +108,23 @@ TEST(TimelineJsonLimits, FpsAndDurationBounds) {
 // A channel without "samples" is sampled by the reader: what it may compute is bounded by the
 // document's size (2^18 + 4 per byte), so a few bytes never become gigabytes (libFuzzer found 113
 // bytes naming one channel for 12 hours at 1000 fps: 43 M samples, and 13 GB of OpenFace CSV).
+// What a timeline file may be expanded into by `mien export` and `mien render`: a constant for
+// small files, then in proportion to the file, and for render never past 2^30 points.
+TEST(TimelineJsonLimits, OutputsGrowWithTheDocumentUpToTheirCaps) {
+  EXPECT_EQ(ExportValueLimit(0), 4194304.0);
+  EXPECT_EQ(ExportValueLimit(1000), 4194304.0 + 4000);
+  EXPECT_EQ(RenderPointLimit(0), 67108864.0);
+  EXPECT_EQ(RenderPointLimit(150), 67108864.0 + 2048 * 150);
+  // The cap is reached at (2^30 - 2^26) / 2048 = 491,520 bytes: one byte under it still grows.
+  EXPECT_EQ(RenderPointLimit(491519), 1073741824.0 - 2048);
+  EXPECT_EQ(RenderPointLimit(491520), 1073741824.0);
+  EXPECT_EQ(RenderPointLimit(size_t{16} << 20), 1073741824.0);
+  // At 383 bytes a frame, the least that compile writes for the samples (docs/limits.md), a
+  // compiled timeline may drive 700,000 vertices a frame up to the cap of 2^30 points.
+  for (double frames : {1.0, 1000.0, 1500.0, 1000.0 * 1000})
+    EXPECT_GE(RenderPointLimit(static_cast<size_t>(frames * 383)), std::min(frames * 700000, 1073741824.0));
+}
+
 TEST(TimelineJsonLimits, SamplesLeftToComputeAreBoundedByTheDocumentSize) {
   // `channels` channels without samples at 512 fps (frame times exact in binary) for `frames`
   // frames, padded with spaces to `size` bytes.

@@ -45,13 +45,6 @@ std::optional<interop::ArkitMapping> LoadMapping(const std::string& path, const 
 
 namespace {
 
-// How many values (rows x columns) a per-frame export of a timeline file of `timeline_bytes` may
-// write: 2^22 plus 4 per byte, so that what is written stays in proportion to what was read (a
-// compiled timeline carries at least one sample of two bytes per frame and channel).
-double ExportValueLimit(size_t timeline_bytes) {
-  return static_cast<double>(1 << 22) + 4.0 * static_cast<double>(timeline_bytes);
-}
-
 class ExportCommand : public Command {
  public:
   void Setup(CLI::App& app) override {

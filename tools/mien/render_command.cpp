@@ -96,7 +96,7 @@ class RenderCommand : public Command {
     const int frames = timeline.frame_count();
     const int n = static_cast<int>(mesh.vertices.rows());
     if (!CheckOutputFiles(diagnostics)) return Fail(diagnostics, common_);
-    if (!CheckOutputSize(frames, n, diagnostics)) return Fail(diagnostics, common_);
+    if (!CheckOutputSize(frames, n, text->size(), diagnostics)) return Fail(diagnostics, common_);
     Pc2Writer pc2;
     if (!pc2_path_.empty() && !pc2.Open(pc2_path_, n, frames, 0.0f, 1.0f, diagnostics))
       return Fail(diagnostics, common_);
@@ -203,15 +203,18 @@ class RenderCommand : public Command {
   }
 
   // Frames x vertices is what the point cache and the OBJ sequence hold: bounded before any frame
-  // is deformed (a 608-byte timeline once asked for 10 M frames of a 16,002-vertex head, 1.9 TB
-  // of PC2), and a point cache must fit in its folder's free space.
-  bool CheckOutputSize(int frames, int vertices, Diagnostics& diagnostics) const {
+  // is deformed, in proportion to the timeline file (RenderPointLimit; a 608-byte timeline once
+  // asked for 10 M frames of a 16,002-vertex head, 1.9 TB of PC2), and a point cache must fit in
+  // its folder's free space.
+  bool CheckOutputSize(int frames, int vertices, size_t timeline_bytes, Diagnostics& diagnostics) const {
     const double points = static_cast<double>(frames) * static_cast<double>(vertices);
-    if (points > kMaxRenderPoints) {
+    const double limit = RenderPointLimit(timeline_bytes);
+    if (points > limit) {
       diagnostics.EmitForPath(DiagKind::OutputTooLarge, timeline_path_,
-                              fmt::format("{} frames x {} vertices is {:.0f} points, more than the limit of {:.0f} "
-                                          "(12 GiB of point cache; docs/limits.md)",
-                                          frames, vertices, points, kMaxRenderPoints));
+                              fmt::format("{} frames x {} vertices is {:.0f} points, more than the {:.0f} a timeline "
+                                          "file of {} bytes may be rendered to (2^26 + 2048 per byte, at most 2^30; "
+                                          "docs/limits.md)",
+                                          frames, vertices, points, limit, timeline_bytes));
       return false;
     }
     if (pc2_path_.empty() || IsWrittenThrough(pc2_path_)) return true;
@@ -228,7 +231,6 @@ class RenderCommand : public Command {
     }
     return true;
   }
-  static constexpr double kMaxRenderPoints = static_cast<double>(1 << 30);
 
   // --obj-dir holds exactly one run's frames: the frame_*.obj and speech.wav of an earlier run
   // are removed before the first frame is written (a shorter run would otherwise leave the old

@@ -18,6 +18,22 @@ inline double ComputedSampleLimit(size_t document_bytes) {
   return static_cast<double>(1 << 18) + 4.0 * static_cast<double>(document_bytes);
 }
 
+// How many values (rows x columns) a per-frame export (OpenFace, ARKit, Live Link) of a document of
+// `document_bytes` may write: 2^22 plus 4 per byte, in proportion to what was read (a compiled
+// timeline carries at least one sample of two bytes per frame and channel).
+inline double ExportValueLimit(size_t document_bytes) {
+  return static_cast<double>(1 << 22) + 4.0 * static_cast<double>(document_bytes);
+}
+
+// How many points (frames x vertices) `mien render` may deform and write for a document of
+// `document_bytes`: 2^26 plus 2048 per byte, and never more than 2^30 (12 GiB of point cache).
+// Compiled timelines (383-940 bytes a frame for the samples) may so drive 700,000 vertices a
+// frame up to that cap, while 150 bytes of keyed curves reach 67 M points (800 MB), not 2^30.
+inline double RenderPointLimit(size_t document_bytes) {
+  const double scaled = static_cast<double>(1 << 26) + 2048.0 * static_cast<double>(document_bytes);
+  return scaled < static_cast<double>(1 << 30) ? scaled : static_cast<double>(1 << 30);
+}
+
 // Parses a "mien-timeline" JSON document. On failure returns false and sets `error` to a message
 // naming the offending member; `timeline` is then unspecified.
 bool TimelineFromJson(const std::string& text, Timeline& timeline, std::string& error);
