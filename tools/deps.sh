@@ -17,6 +17,7 @@ MIEN_PACKAGES=(
   neovim                              # a real LSP client for `mien lsp`'s test (tests/lsp/nvim_test.sh)
   clang-format python3                # the format and layering checks (tests/layering)
   chromium                            # the preview page and stills, headless (SwiftShader WebGL2)
+  ffmpeg                              # `mien preview --video`: encodes the page's frames as WebM (VP9, Opus)
 )
 # npm (with Debian's nodejs) installs the pinned web parts: three.js for `mien preview`, the
 # Khronos glTF validator and the editor tests. Only where no npm is on PATH, so that a Node.js

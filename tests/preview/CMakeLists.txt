@@ -36,8 +36,9 @@ if(MIEN_BUILD_RUNTIME)
 endif()
 if(MIEN_BUILD_RUNTIME)
   # Pages `mien` makes, in headless Chromium: a script on the default head (preview_mien_page), and
-  # `--inspect`, a model's units on a synthetic head against true shapes (preview_inspect_page).
-  foreach(_case mien_page:mien_preview inspect_page:mien_inspect)
+  # `--inspect`, a model's units on a synthetic head against true shapes (preview_inspect_page),
+  # and `--video` read back by ffprobe, ffmpeg and Chromium (preview_video).
+  foreach(_case mien_page:mien_preview inspect_page:mien_inspect video:mien_video)
     string(REPLACE ":" ";" _case "${_case}")
     list(GET _case 0 _name)
     list(GET _case 1 _script)

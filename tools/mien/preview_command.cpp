@@ -51,11 +51,19 @@ class PreviewCommand : public Command {
                                "Serve the page on 127.0.0.1 and rebuild it when the script, its modules or timing "
                                "files change");
     app.add_option("--port", port_, "Port of --serve")->check(CLI::Range(1, 65535))->capture_default_str();
+    auto* video = app.add_option("--video", video_,
+                                 "Render the script, with its speech, to this WebM video (VP9 and Opus, through "
+                                 "ffmpeg): frame i is the page's still at i / --video-fps");
+    app.add_option("--video-fps", video_fps_, "Frame rate of --video")
+        ->check(FiniteRange(1.0, 60.0))
+        ->capture_default_str();
+    app.add_option("--ffmpeg", ffmpeg_, "ffmpeg for --video (default: $MIEN_FFMPEG, ffmpeg on $PATH)");
     auto* inspect = app.add_flag("--inspect", inspect_,
                                  "A page of the face's model instead of a script: per unit the density phi, the "
                                  "direction field Psi and the displacement; with true shapes (--target, --ict-dir) "
                                  "the error map and mien validate's figures");
-    inspect->excludes(still, stills, sheet, serve);
+    inspect->excludes(still, stills, sheet, serve, video);
+    video->excludes(still, stills, sheet, serve);
     still->excludes(stills, sheet, serve);
     stills->excludes(sheet, serve);
     sheet->excludes(serve);
@@ -73,8 +81,11 @@ class PreviewCommand : public Command {
     if (input_.empty()) return Usage(diagnostics, common_, "mien preview", "give the script or timeline to preview");
     if (truth_.given())
       return Usage(diagnostics, common_, "--target", "true shapes are shown by --inspect, which previews no script");
-    if (output_.empty())
-      return Usage(diagnostics, common_, "mien preview", "give -o (the page, the PNG, or the folder of --stills)");
+    if (!video_.empty() && !output_.empty())
+      return Usage(diagnostics, common_, "--video", "--video names the video; give -o without it for the page");
+    if (output_.empty() && video_.empty())
+      return Usage(diagnostics, common_, "mien preview",
+                   "give -o (the page, the PNG, or the folder of --stills), or --video");
     Built built;
     if (!Build(sources, diagnostics, built)) return Fail(diagnostics, common_);
     const Timeline& timeline = built.timeline;
@@ -90,12 +101,28 @@ class PreviewCommand : public Command {
     std::vector<std::string> inputs = built.files_read;
     for (const std::string& extra : {preview_.model, preview_.mesh, built.wav_path})
       if (!extra.empty()) inputs.push_back(extra);
-    if (!CheckOutputs({{"-o", stills_.empty() ? output_ : ""}, {"--bundle", bundle_path_}}, inputs, diagnostics))
+    if (!CheckOutputs({{"-o", stills_.empty() ? output_ : ""}, {"--video", video_}, {"--bundle", bundle_path_}}, inputs,
+                      diagnostics))
       return Fail(diagnostics, common_);
+    VideoRequest video;
+    if (!video_.empty()) {
+      // Counted before anything is drawn: every frame costs a SwiftShader render.
+      video.fps = video_fps_;
+      video.frames = VideoFrameCount(timeline.duration, video_fps_);
+      video.ffmpeg = ffmpeg_;
+      if (video.frames > kMaxVideoFrames) {
+        diagnostics.EmitForPath(
+            DiagKind::OutputTooLarge, video_,
+            fmt::format("the video would have {} frames ({:.3f} s at {} fps); the limit is {} (docs/limits.md)",
+                        video.frames, timeline.duration, video_fps_, kMaxVideoFrames));
+        return Fail(diagnostics, common_);
+      }
+    }
 
     std::string page, bundle;
-    if (!MakePreviewPage(timeline, preview_, built.script, built.diagnostics_json, built.wav, title_, output_, page,
-                         bundle_path_.empty() ? nullptr : &bundle, sources, diagnostics))
+    if (!MakePreviewPage(timeline, preview_, built.script, built.diagnostics_json, built.wav, title_,
+                         video_.empty() ? output_ : video_, page, bundle_path_.empty() ? nullptr : &bundle, sources,
+                         diagnostics))
       return Fail(diagnostics, common_);
     std::string error;
     if (!bundle_path_.empty() && !WriteFileAtomically(bundle_path_, bundle, error)) {
@@ -103,7 +130,12 @@ class PreviewCommand : public Command {
       return Fail(diagnostics, common_);
     }
 
-    if (!still_.empty()) {
+    if (!video_.empty()) {
+      video.wav = built.wav;
+      if (!RenderPageVideo(page, video, preview_, video_, diagnostics)) return Fail(diagnostics, common_);
+      fmt::print("video: {} ({} frames at {} fps, {:.3f} s{})\n", video_, video.frames, video_fps_,
+                 double(video.frames) / video_fps_, video.wav.empty() ? "" : ", with speech");
+    } else if (!still_.empty()) {
       if (!RenderPageStill(page, StillHash(times[0], preview_), preview_, output_, diagnostics))
         return Fail(diagnostics, common_);
       fmt::print("still at {:.3f} s: {}\n", times[0], output_);
@@ -365,8 +397,8 @@ class PreviewCommand : public Command {
     return kExitOk;
   }
 
-  std::string input_, output_, title_, bundle_path_, timing_, project_, wav_path_, still_, stills_;
-  double fps_ = 0;
+  std::string input_, output_, title_, bundle_path_, timing_, project_, wav_path_, still_, stills_, video_, ffmpeg_;
+  double fps_ = 0, video_fps_ = 30;
   bool no_wav_ = false, sheet_ = false, serve_ = false, inspect_ = false;
   int port_ = 8737;
 };

@@ -276,72 +276,169 @@ std::vector<SheetCell> ApexCells(const Timeline& timeline) {
 
 int SheetTimeoutMs(size_t cells) { return 60000 + 1500 * static_cast<int>(std::min<size_t>(cells, 10000)); }
 
-bool RenderPageStill(const std::string& page, const std::string& hash, const PreviewOptions& options,
-                     const std::string& output, Diagnostics& diagnostics, int timeout_ms) {
-  std::string node = options.node.empty() ? OnPath("node") : OnPath(options.node);
-  std::string chromium = !options.chromium.empty()       ? options.chromium
-                         : !Env("MIEN_CHROMIUM").empty() ? Env("MIEN_CHROMIUM")
-                                                         : "/usr/bin/chromium";
+namespace {
+
+// What a render runs: node, the system Chromium, the folder of render_still.mjs and
+// render_video.mjs, and the folder holding node_modules/playwright-core.
+struct RenderTools {
+  std::string node, chromium, scripts, node_modules;
+};
+
+// Finds the render tools of `options`; false with E0714 ("cannot render `what`: ...") naming the
+// first one missing and what installs it.
+bool FindRenderTools(const PreviewOptions& options, const char* what, RenderTools& tools, Diagnostics& diagnostics) {
+  tools.node = options.node.empty() ? OnPath("node") : OnPath(options.node);
+  tools.chromium = !options.chromium.empty()       ? options.chromium
+                   : !Env("MIEN_CHROMIUM").empty() ? Env("MIEN_CHROMIUM")
+                                                   : "/usr/bin/chromium";
   std::string exe = ExeDir();
   std::string script = FirstExisting({exe.empty() ? "" : exe + "/../share/mien/preview/render_still.mjs",
 #ifdef MIEN_PREVIEW_SOURCE_TOOLS
                                       std::string(MIEN_PREVIEW_SOURCE_TOOLS) + "/render_still.mjs",
 #endif
                                       ""});
-  std::string node_dir = FirstExisting({options.node_modules, Env("MIEN_PREVIEW_NODE_MODULES"),
-                                        exe.empty() ? "" : exe + "/../share/mien/preview",
+  tools.scripts = script.empty() ? "" : fs::path(script).parent_path().string();
+  tools.node_modules = FirstExisting({options.node_modules, Env("MIEN_PREVIEW_NODE_MODULES"),
+                                      exe.empty() ? "" : exe + "/../share/mien/preview",
 #ifdef MIEN_PREVIEW_BUILD_NODE_DIR
-                                        MIEN_PREVIEW_BUILD_NODE_DIR,
+                                      MIEN_PREVIEW_BUILD_NODE_DIR,
 #endif
-                                        ""});
+                                      ""});
   std::error_code ec;
   std::string missing;
-  if (node.empty())
+  if (tools.node.empty())
     missing = options.node.empty() ? "node is not on $PATH (Debian package nodejs)"
                                    : fmt::format("--node {} is not an executable", options.node);
-  else if (!IsExecutable(chromium))
-    missing = fmt::format("{} is not an executable Chromium (Debian package chromium)", chromium);
+  else if (!IsExecutable(tools.chromium))
+    missing = fmt::format("{} is not an executable Chromium (Debian package chromium)", tools.chromium);
   else if (script.empty())
     missing = "tools/preview/render_still.mjs is neither installed beside mien nor in this build's source tree";
-  else if (node_dir.empty() || !fs::exists(fs::path(node_dir) / "node_modules" / "playwright-core", ec))
+  else if (tools.node_modules.empty() ||
+           !fs::exists(fs::path(tools.node_modules) / "node_modules" / "playwright-core", ec))
     missing =
         "npm playwright-core is not installed (build the target mien_preview_three, or set "
         "$MIEN_PREVIEW_NODE_MODULES to a folder holding node_modules/playwright-core)";
   if (!missing.empty()) {
-    diagnostics.EmitForPath(DiagKind::PreviewBrowserMissing, "mien preview", "cannot render stills: " + missing);
+    diagnostics.EmitForPath(DiagKind::PreviewBrowserMissing, "mien preview",
+                            fmt::format("cannot render {}: {}", what, missing));
     return false;
   }
-  ScratchDir scratch;
+  return true;
+}
+
+// ffmpeg for a video: `option` (--ffmpeg), else $MIEN_FFMPEG, else ffmpeg on $PATH; "" with E0714.
+std::string FindFfmpeg(const std::string& option, Diagnostics& diagnostics) {
+  const std::string wanted = !option.empty() ? option : !Env("MIEN_FFMPEG").empty() ? Env("MIEN_FFMPEG") : "ffmpeg";
+  std::string found = OnPath(wanted);
+  if (found.empty())
+    diagnostics.EmitForPath(DiagKind::PreviewBrowserMissing, "mien preview",
+                            "cannot render the video: " +
+                                (wanted == "ffmpeg" ? std::string("ffmpeg is not on $PATH (Debian package ffmpeg)")
+                                                    : fmt::format("{} is not an executable ffmpeg", wanted)));
+  return found;
+}
+
+// render_video.mjs's exit status when the video would pass its --max-bytes.
+constexpr int kRenderTooLarge = 3;
+
+// Writes `files` (name, contents) into a fresh scratch folder, false with E0701 when it cannot.
+bool FillScratch(const ScratchDir& scratch, const std::vector<std::pair<std::string, const std::string*>>& files,
+                 const std::string& output, Diagnostics& diagnostics) {
   if (scratch.path().empty()) {
     diagnostics.EmitForPath(DiagKind::OutputNotWritable, output, "cannot create a scratch folder for the page");
     return false;
   }
-  const std::string page_path = scratch.path() + "/page.html", png = scratch.path() + "/still.png",
-                    log = scratch.path() + "/render.log";
   std::string error;
-  if (!WriteFileAtomically(page_path, page, error)) {
-    diagnostics.EmitForPath(DiagKind::OutputNotWritable, page_path, error);
+  for (const auto& [name, contents] : files) {
+    if (!WriteFileAtomically(scratch.path() + "/" + name, *contents, error)) {
+      diagnostics.EmitForPath(DiagKind::OutputNotWritable, scratch.path() + "/" + name, error);
+      return false;
+    }
+  }
+  return true;
+}
+
+// Runs one render script (render_still.mjs or render_video.mjs with `args` after the page) on
+// `page` in `scratch` (which FillScratch filled), then moves the file it wrote (`product` in that
+// folder, at most `max_bytes`) to `output` atomically. False with E0715 and the script's message.
+bool RunRender(const RenderTools& tools, const std::string& script_name, const ScratchDir& scratch,
+               const std::string& page, const std::vector<std::string>& args, const std::string& product,
+               size_t max_bytes, const std::string& output, Diagnostics& diagnostics) {
+  if (!FillScratch(scratch, {{"page.html", &page}}, output, diagnostics)) return false;
+  const std::string page_path = scratch.path() + "/page.html", made = scratch.path() + "/" + product,
+                    log = scratch.path() + "/render.log";
+  std::vector<std::string> argv = {tools.node, tools.scripts + "/" + script_name, page_path, "-o", made};
+  argv.insert(argv.end(), args.begin(), args.end());
+  int status = Run(argv, {{"MIEN_PREVIEW_NODE_MODULES", tools.node_modules}}, log);
+  std::string bytes;
+  ReadError read = status == 0 ? ReadFileLimited(made, bytes, max_bytes) : ReadError::None;
+  // render_video.mjs exits 3 when ffmpeg stopped at the byte limit.
+  if (status == kRenderTooLarge || (status == 0 && read == ReadError::TooLarge)) {
+    diagnostics.EmitForPath(DiagKind::OutputTooLarge, output,
+                            fmt::format("the render is larger than the limit of {} bytes (docs/limits.md)", max_bytes));
     return false;
   }
-  int status = Run({node, script, page_path, "-o", png, "--hash", hash, "--chromium", chromium, "--timeout",
-                    std::to_string(timeout_ms)},
-                   {{"MIEN_PREVIEW_NODE_MODULES", node_dir}}, log);
-  std::string bytes;
-  if (status != 0 || ReadFileLimited(png, bytes, size_t{256} << 20) != ReadError::None || bytes.size() < 8) {
+  if (status != 0 || read != ReadError::None || bytes.size() < 8) {
     std::string text;
     ReadFileLimited(log, text, 1 << 20);
     while (!text.empty() && text.back() == '\n') text.pop_back();
     // The renderer repeats the page's URL, whose hash lists every cell of a sheet, per try.
     if (text.size() > 4000) text = text.substr(0, 2000) + " [...] " + text.substr(text.size() - 1500);
     diagnostics.EmitForPath(DiagKind::PreviewRenderFailed, output,
-                            fmt::format("render_still.mjs exited with {}{}{}", status, text.empty() ? "" : ": ", text));
+                            fmt::format("{} exited with {}{}{}", script_name, status, text.empty() ? "" : ": ", text));
     return false;
   }
+  std::string error;
   if (!WriteFileAtomically(output, bytes, error)) {
     diagnostics.EmitForPath(DiagKind::OutputNotWritable, output, error);
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool RenderPageStill(const std::string& page, const std::string& hash, const PreviewOptions& options,
+                     const std::string& output, Diagnostics& diagnostics, int timeout_ms) {
+  RenderTools tools;
+  if (!FindRenderTools(options, "stills", tools, diagnostics)) return false;
+  ScratchDir scratch;
+  return RunRender(tools, "render_still.mjs", scratch, page,
+                   {"--hash", hash, "--chromium", tools.chromium, "--timeout", std::to_string(timeout_ms)}, "still.png",
+                   size_t{256} << 20, output, diagnostics);
+}
+
+std::string VideoHash(const PreviewOptions& options) {
+  std::string hash = fmt::format("still=1&camera={}", options.camera);
+  if (!options.size.empty()) hash += "&size=" + options.size;
+  return hash;
+}
+
+size_t VideoFrameCount(double duration, double fps) {
+  const double frames = std::floor(duration * fps + 1e-9) + 1;
+  return frames >= 0 && frames < 1e15 ? size_t(frames) : size_t(-1);
+}
+
+bool RenderPageVideo(const std::string& page, const VideoRequest& request, const PreviewOptions& options,
+                     const std::string& output, Diagnostics& diagnostics) {
+  RenderTools tools;
+  if (!FindRenderTools(options, "the video", tools, diagnostics)) return false;
+  const std::string ffmpeg = FindFfmpeg(request.ffmpeg, diagnostics);
+  if (ffmpeg.empty()) return false;
+  std::vector<std::string> args = {"--fps",       fmt::format("{}", request.fps),
+                                   "--frames",    std::to_string(request.frames),
+                                   "--hash",      VideoHash(options),
+                                   "--ffmpeg",    ffmpeg,
+                                   "--max-bytes", std::to_string(kMaxVideoBytes),
+                                   "--chromium",  tools.chromium,
+                                   "--timeout",   "60000"};
+  // The speech goes into the scratch folder beside the page, for ffmpeg to mux.
+  ScratchDir scratch;
+  if (!request.wav.empty()) {
+    if (!FillScratch(scratch, {{"speech.wav", &request.wav}}, output, diagnostics)) return false;
+    args.insert(args.end(), {"--wav", scratch.path() + "/speech.wav"});
+  }
+  return RunRender(tools, "render_video.mjs", scratch, page, args, "video.webm", kMaxVideoBytes, output, diagnostics);
 }
 
 }  // namespace mien::cli

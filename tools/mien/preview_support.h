@@ -62,6 +62,35 @@ bool MakePreviewPage(const Timeline& timeline, const PreviewOptions& options, co
 bool RenderPageStill(const std::string& page, const std::string& hash, const PreviewOptions& options,
                      const std::string& output, Diagnostics& diagnostics, int timeout_ms = 60000);
 
+// A video of the page: frame i is its still at i / fps (VideoHash plus t=), encoded by ffmpeg as
+// VP9 in WebM, with `wav` (a WAV file's bytes, may be empty) as Opus.
+struct VideoRequest {
+  double fps = 30;
+  size_t frames = 0;
+  std::string wav;
+  std::string ffmpeg;  // --ffmpeg; empty: $MIEN_FFMPEG, else ffmpeg on $PATH.
+};
+
+// At most this many frames in a video: ten minutes at 30 fps. SwiftShader draws and captures a
+// frame of the default head in 0.3-0.45 s here, so that is one to two hours of rendering.
+constexpr size_t kMaxVideoFrames = 18000;
+// At most this many bytes of WebM (ffmpeg stops there, -fs, and the video is refused): ten
+// minutes of 4096x4096 would pass it, ten minutes of the default 512x512 (about 20 MB) not.
+constexpr size_t kMaxVideoBytes = size_t{1} << 30;
+
+// The frames a video of `duration` seconds at `fps` has: one at each multiple of 1 / fps from 0
+// to the duration, both included (SIZE_MAX when that does not fit).
+size_t VideoFrameCount(double duration, double fps);
+
+// A video's hash part without its time ("still=1&camera=front[&size=WxH]").
+std::string VideoHash(const PreviewOptions& options);
+
+// Renders `page` as `request` asks into the WebM `output` (written atomically) through node +
+// tools/preview/render_video.mjs + Chromium + ffmpeg. E0714 when one of them cannot be found,
+// E0715 with render_video's message when it fails, E0705 when ffmpeg stopped at kMaxVideoBytes.
+bool RenderPageVideo(const std::string& page, const VideoRequest& request, const PreviewOptions& options,
+                     const std::string& output, Diagnostics& diagnostics);
+
 // A contact sheet of `cells` draws every cell in one frame: SwiftShader took about 0.6 s a cell
 // (49 cells of the default head, 200x200, on the loaded 2-core machine), so 1.5 s a cell on top
 // of a still's 60 s.

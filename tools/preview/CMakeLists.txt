@@ -24,7 +24,7 @@ if(MIEN_PREVIEW_NPM)
           DESTINATION share/mien/three/build OPTIONAL)
   install(FILES ${_dir}/node_modules/three/LICENSE ${_dir}/node_modules/three/package.json
           DESTINATION share/mien/three OPTIONAL)
-  install(FILES ${_src}/render_still.mjs ${_src}/package.json DESTINATION share/mien/preview)
+  install(FILES ${_src}/render_still.mjs ${_src}/render_video.mjs ${_src}/package.json DESTINATION share/mien/preview)
   install(DIRECTORY ${_dir}/node_modules/playwright-core DESTINATION share/mien/preview/node_modules OPTIONAL)
 else()
   message(STATUS "npm not found: mien preview needs three.js from --three or MIEN_THREE_DIR")

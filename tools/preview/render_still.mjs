@@ -84,14 +84,18 @@ export async function renderStill(options) {
   }
 }
 
-async function renderOnce({ page: pagePath, hash = 'still=1', strict = true, timeoutMs = 60000, chromium = CHROMIUM, evaluate = null, evaluateArg = null, screenshot = true }) {
+// Launches Chromium on a fresh profile folder with a width x height viewport, recording every
+// request, console error and page error into `log` ({consoleErrors, requests, badRequests,
+// pageErrors}). Returns { context, page, close }; close() shuts Chromium (waiting at most 20 s, then
+// leaving it to Playwright's clean-up at exit rather than hanging the caller) and removes the profile.
+export async function launchPage({ width, height, chromium = CHROMIUM, timeoutMs = 60000, log }) {
   const playwright = await loadPlaywright();
-  hash = hash.replace(/^#/, '');
-  const [width, height] = canvasSize(hash);
-  const url = `${pathToFileURL(resolve(pagePath)).href}#${hash}`;
   const profile = mkdtempSync(join(tmpdir(), 'mien-chromium-'));
-  const log = { png: null, consoleErrors: [], requests: [], badRequests: [], pageErrors: [] };
   let context;
+  const close = async () => {
+    if (context) await Promise.race([context.close().catch(() => {}), new Promise((r) => setTimeout(r, 20000).unref())]);
+    rmSync(profile, { recursive: true, force: true });
+  };
   try {
     context = await playwright.chromium.launchPersistentContext(profile, {
       executablePath: chromium, headless: true, args: CHROMIUM_ARGS,
@@ -104,50 +108,88 @@ async function renderOnce({ page: pagePath, hash = 'still=1', strict = true, tim
     const page = context.pages()[0] || (await context.newPage());
     page.on('console', (m) => { if (m.type() === 'error') log.consoleErrors.push(m.text()); });
     page.on('pageerror', (e) => log.pageErrors.push(String(e && e.message || e)));
+    return { context, page, close };
+  } catch (e) {
+    await close();
+    throw asStall(e, `Chromium did not start`);
+  }
+}
+
+// Waits until the page has drawn the view its hash asks for (docs/preview-bundle.md,
+// "Automation"); StallError, saying what state the page is in, when it does not within timeoutMs,
+// and RenderError when the page reports a bundle error. `label` names the view in the stall's
+// message, `pageLabel` the page in the bundle error's (a bundle error is the page's, whatever view).
+export async function waitReady(page, label, timeoutMs, log, pageLabel = label) {
+  try {
+    await page.waitForFunction(() => document.title === 'mien-ready' || document.title === 'mien-error', null, { timeout: timeoutMs });
+  } catch (e) {
+    // Say what state the page is in: a stuck animation-frame clock and a busy main thread are
+    // different failures.
+    const state = await Promise.race([
+      page.evaluate(() => new Promise((resolve) => {
+        const m = window.mien;
+        const s = { title: document.title, viewer: !!m, dirty: m && m.dirty, readyPending: m && m.readyPending, scheduled: m && m.scheduled, visibility: document.visibilityState };
+        let fired = false;
+        requestAnimationFrame(() => { fired = true; });
+        setTimeout(() => resolve({ ...s, animationFrameWithin1s: fired }), 1000);
+      })),
+      new Promise((r) => setTimeout(() => r('the page does not answer within 5 s'), 5000)),
+    ]).catch((err) => `unknown (${err.message})`);
+    throw new StallError(`${label}: the page did not signal ready within ${timeoutMs} ms (console errors: ${JSON.stringify(log.consoleErrors.concat(log.pageErrors))}; page state: ${JSON.stringify(state)})`);
+  }
+  const pageError = await page.evaluate(() => document.documentElement.getAttribute('data-mien-error'));
+  if (pageError !== null) throw new RenderError(`${pageLabel}: the page reports: ${pageError}`);
+}
+
+// A Playwright timeout is a stall (worth another try); a RenderError stays what it is.
+export function asStall(e, label) {
+  if (e instanceof RenderError) return e;
+  if (e && e.name === 'TimeoutError') return new StallError(`${label}: Chromium stalled: ${e.message.split('\n')[0]}`);
+  return e;
+}
+
+// The strict mode's verdict on a log: a RenderError naming every console error, page error and
+// non-local request, or null when there was none.
+export function logProblems(label, log) {
+  const problems = [
+    ...log.consoleErrors.map((m) => `console error: ${m}`),
+    ...log.pageErrors.map((m) => `page error: ${m}`),
+    ...log.badRequests.map((u) => `network request: ${u}`),
+  ];
+  return problems.length ? new RenderError(`${label}: ${problems.join('; ')}`) : null;
+}
+
+// A PNG of the page's stage (the canvas, and a sheet's labels).
+export function stagePng(page, timeoutMs) {
+  return page.locator('#stage').screenshot({ type: 'png', animations: 'disabled', timeout: timeoutMs });
+}
+
+async function renderOnce({ page: pagePath, hash = 'still=1', strict = true, timeoutMs = 60000, chromium = CHROMIUM, evaluate = null, evaluateArg = null, screenshot = true }) {
+  hash = hash.replace(/^#/, '');
+  const [width, height] = canvasSize(hash);
+  const url = `${pathToFileURL(resolve(pagePath)).href}#${hash}`;
+  const label = `${pagePath}#${hash}`;
+  const log = { png: null, consoleErrors: [], requests: [], badRequests: [], pageErrors: [] };
+  const browser = await launchPage({ width, height, chromium, timeoutMs, log });
+  try {
+    const { page } = browser;
     // The page's own ready signal is what counts; 'load' would also wait for media elements.
     await page.goto(url, { waitUntil: 'domcontentloaded', timeout: timeoutMs });
-    try {
-      await page.waitForFunction(() => document.title === 'mien-ready' || document.title === 'mien-error', null, { timeout: timeoutMs });
-    } catch (e) {
-      // Say what state the page is in: a stuck animation-frame clock and a busy main thread are
-      // different failures.
-      const state = await Promise.race([
-        page.evaluate(() => new Promise((resolve) => {
-          const m = window.mien;
-          const s = { title: document.title, viewer: !!m, dirty: m && m.dirty, readyPending: m && m.readyPending, scheduled: m && m.scheduled, visibility: document.visibilityState };
-          let fired = false;
-          requestAnimationFrame(() => { fired = true; });
-          setTimeout(() => resolve({ ...s, animationFrameWithin1s: fired }), 1000);
-        })),
-        new Promise((r) => setTimeout(() => r('the page does not answer within 5 s'), 5000)),
-      ]).catch((err) => `unknown (${err.message})`);
-      throw new StallError(`${pagePath}#${hash}: the page did not signal ready within ${timeoutMs} ms (console errors: ${JSON.stringify(log.consoleErrors.concat(log.pageErrors))}; page state: ${JSON.stringify(state)})`);
-    }
-    const pageError = await page.evaluate(() => document.documentElement.getAttribute('data-mien-error'));
-    if (pageError !== null) throw new RenderError(`${pagePath}: the page reports: ${pageError}`);
-    if (screenshot) log.png = await page.locator('#stage').screenshot({ type: 'png', animations: 'disabled', timeout: timeoutMs });
+    await waitReady(page, label, timeoutMs, log, pagePath);
+    if (screenshot) log.png = await stagePng(page, timeoutMs);
     log.dom = await page.evaluate(() => ({
       currentWords: [...document.querySelectorAll('.piece.word.current')].map((e) => e.textContent),
       activeEmblems: [...document.querySelectorAll('.piece.emblem.active')].map((e) => e.textContent),
     }));
     if (evaluate) log.evaluated = await page.evaluate(evaluate, evaluateArg);
   } catch (e) {
-    if (e instanceof RenderError) throw e;
-    if (e && e.name === 'TimeoutError') throw new StallError(`${pagePath}#${hash}: Chromium stalled: ${e.message.split('\n')[0]}`);
-    throw e;
+    throw asStall(e, label);
   } finally {
-    // A Chromium that does not close within 20 s is left to Playwright's own clean-up at exit
-    // rather than hanging the caller.
-    if (context) await Promise.race([context.close().catch(() => {}), new Promise((r) => setTimeout(r, 20000).unref())]);
-    rmSync(profile, { recursive: true, force: true });
+    await browser.close();
   }
   if (strict) {
-    const problems = [
-      ...log.consoleErrors.map((m) => `console error: ${m}`),
-      ...log.pageErrors.map((m) => `page error: ${m}`),
-      ...log.badRequests.map((u) => `network request: ${u}`),
-    ];
-    if (problems.length) throw new RenderError(`${pagePath}#${hash}: ${problems.join('; ')}`);
+    const problem = logProblems(label, log);
+    if (problem) throw problem;
   }
   return log;
 }
