@@ -3,12 +3,45 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <vector>
 
 #include <fmt/format.h>
 
 namespace mien::interop {
 
+namespace {
+
+// Sums of squares and counts of one part, made into a PartError at the end.
+struct PartSums {
+  double sq = 0, max_abs = 0;
+  long long n = 0;
+  int channels = 0;
+  void Add(double d) {
+    sq += d * d;
+    max_abs = std::max(max_abs, d);
+    ++n;
+  }
+  PartError Error() const {
+    PartError e;
+    e.samples = n;
+    e.rms = n ? std::sqrt(sq / static_cast<double>(n)) : 0;
+    e.max_abs = max_abs;
+    e.channels = channels;
+    return e;
+  }
+};
+
+}  // namespace
+
 TimelineDiff DiffTimelines(const Timeline& input_a, int track_a, const Timeline& input_b, int track_b) {
+  // The speech that splits the error: A's, else B's; read before CombineSpeech folds it away.
+  const Track& speech_a = input_a.tracks[static_cast<size_t>(track_a)];
+  const Track& speech_b = input_b.tracks[static_cast<size_t>(track_b)];
+  const Track* speech = !speech_a.visemes.empty() ? &speech_a : !speech_b.visemes.empty() ? &speech_b : nullptr;
+  std::set<int> speech_aus;
+  if (speech)
+    for (const Channel& c : speech->speech) speech_aus.insert(c.au);
   // The faces are compared as shown: speech and expressions combined (docs/visemes.md).
   Timeline storage_a, storage_b;
   const Timeline& a = CombineSpeech(input_a, storage_a);
@@ -41,6 +74,12 @@ TimelineDiff DiffTimelines(const Timeline& input_a, int track_a, const Timeline&
     }
     it = all.erase(it);
   }
+  diff.speech_from = speech == &speech_a ? 'A' : speech ? 'B' : 0;
+  std::vector<double> activity(static_cast<size_t>(diff.frames), 0.0);
+  if (speech) SpeechActivityAtFrames(*speech, diff.fps, activity);
+  std::vector<char> speaking(activity.size());
+  for (size_t f = 0; f < activity.size(); ++f) diff.speaking_frames += speaking[f] = activity[f] >= 0.5;
+  PartSums speech_part, expression_part;
   double total_sq = 0;
   long long total_n = 0;
   for (const auto& [key, pair] : all) {
@@ -49,6 +88,8 @@ TimelineDiff DiffTimelines(const Timeline& input_a, int track_a, const Timeline&
     e.in_a = pair.first != nullptr;
     e.in_b = pair.second != nullptr;
     double sq = 0;
+    const long long speech_before = speech_part.n, expression_before = expression_part.n;
+    const bool speech_au = speech_aus.count(key.first) > 0;
     for (int f = 0; f < diff.frames; ++f) {
       double t = f / diff.fps;
       double va = pair.first ? EvaluateChannel(*pair.first, t, a.blend) : 0;
@@ -56,7 +97,10 @@ TimelineDiff DiffTimelines(const Timeline& input_a, int track_a, const Timeline&
       double d = std::fabs(va - vb);
       sq += d * d;
       e.max_abs = std::max(e.max_abs, d);
+      (speech_au && speaking[static_cast<size_t>(f)] ? speech_part : expression_part).Add(d);
     }
+    speech_part.channels += speech_part.n > speech_before;
+    expression_part.channels += expression_part.n > expression_before;
     e.rms = std::sqrt(sq / diff.frames);
     total_sq += sq;
     total_n += diff.frames;
@@ -64,11 +108,32 @@ TimelineDiff DiffTimelines(const Timeline& input_a, int track_a, const Timeline&
     diff.channels.push_back(e);
   }
   diff.rms = total_n ? std::sqrt(total_sq / static_cast<double>(total_n)) : 0;
+  diff.speech = speech_part.Error();
+  diff.expression = expression_part.Error();
   return diff;
 }
 
 namespace {
 const char* Presence(const ChannelError& e) { return e.in_a && e.in_b ? "both" : e.in_a ? "A only" : "B only"; }
+
+// What a part's table row says after its figures.
+std::string PartNote(const TimelineDiff& diff, const PartError& part, bool is_speech) {
+  const std::string channels = fmt::format("{} channel{}", part.channels, part.channels == 1 ? "" : "s");
+  if (!is_speech) return diff.speech_from ? channels + ", the rest of the time" : channels;
+  if (!diff.speech_from) return "no speech in either timeline";
+  return fmt::format("{} while {}'s speech owns the mouth ({} of {} frames)", channels, diff.speech_from,
+                     diff.speaking_frames, diff.frames);
+}
+
+std::string PartRow(const char* name, const TimelineDiff& diff, const PartError& part, bool is_speech) {
+  if (!part.samples) return fmt::format("{:<10} {:>9} {:>9}  {}\n", name, "-", "-", PartNote(diff, part, is_speech));
+  return fmt::format("{:<10} {:>9.6f} {:>9.6f}  {}\n", name, part.rms, part.max_abs, PartNote(diff, part, is_speech));
+}
+
+std::string PartCsv(const char* name, const PartError& part) {
+  if (!part.samples) return fmt::format("{},,,1,1\n", name);
+  return fmt::format("{},{:.6f},{:.6f},1,1\n", name, part.rms, part.max_abs);
+}
 }  // namespace
 
 std::string FormatDiffTable(const TimelineDiff& diff) {
@@ -76,8 +141,10 @@ std::string FormatDiffTable(const TimelineDiff& diff) {
                                 "rms", "max", "in");
   for (const ChannelError& e : diff.channels)
     out += fmt::format("{:<10} {:>9.6f} {:>9.6f}  {}\n", e.name, e.rms, e.max_abs, Presence(e));
-  out +=
-      fmt::format("{:<10} {:>9.6f} {:>9.6f}  {} channels\n", "overall", diff.rms, diff.max_abs, diff.channels.size());
+  out += PartRow("speech", diff, diff.speech, true);
+  out += PartRow("expression", diff, diff.expression, false);
+  out += fmt::format("{:<10} {:>9.6f} {:>9.6f}  {} channel{}\n", "overall", diff.rms, diff.max_abs,
+                     diff.channels.size(), diff.channels.size() == 1 ? "" : "s");
   return out;
 }
 
@@ -85,6 +152,7 @@ std::string FormatDiffCsv(const TimelineDiff& diff) {
   std::string out = "channel,rms,max_abs,in_a,in_b\n";
   for (const ChannelError& e : diff.channels)
     out += fmt::format("{},{:.6f},{:.6f},{},{}\n", e.name, e.rms, e.max_abs, e.in_a ? 1 : 0, e.in_b ? 1 : 0);
+  out += PartCsv("speech", diff.speech) + PartCsv("expression", diff.expression);
   out += fmt::format("overall,{:.6f},{:.6f},1,1\n", diff.rms, diff.max_abs);
   return out;
 }

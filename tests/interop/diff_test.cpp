@@ -52,10 +52,13 @@ TEST(Diff, ConstantOffsetAndChannelsInOnlyOneSide) {
             "channel          rms       max  in\n"
             "AU12_L      0.200000  0.200000  both\n"
             "AU26        0.400000  0.400000  B only\n"
+            "speech             -         -  no speech in either timeline\n"
+            "expression  0.316228  0.400000  2 channels\n"
             "overall     0.316228  0.400000  2 channels\n");
   EXPECT_EQ(FormatDiffCsv(d),
             "channel,rms,max_abs,in_a,in_b\nAU12_L,0.200000,0.200000,1,1\n"
-            "AU26,0.400000,0.400000,0,1\noverall,0.316228,0.400000,1,1\n");
+            "AU26,0.400000,0.400000,0,1\nspeech,,,1,1\nexpression,0.316228,0.400000,1,1\n"
+            "overall,0.316228,0.400000,1,1\n");
 }
 
 // An AU one timeline has without a side and the other by side is compared side by side: an
@@ -83,6 +86,59 @@ TEST(Diff, UnsidedAgainstSidedIsComparedOnEachSide) {
   EXPECT_EQ(d.channels[0].name, "AU16");
   EXPECT_NEAR(d.channels[0].rms, 0, 1e-12);
   EXPECT_FALSE(d.channels[1].in_a);
+}
+
+// The speech's part of the error and the expressions': A speaks from 0.3 to 0.7 s (its rest
+// viseme's weight is 0 there, 1 elsewhere) with its jaw (AU26) at 0.6, and smiles at 0.5 all along;
+// B, a capture, smiles at 0.3 and its jaw never moves. The jaw's error while A speaks is the
+// speech's (5 frames of 0.6); the smile's, and the jaw's in silence, the expressions' (11 + 6).
+TEST(Diff, SpeechAndExpressionsAreScoredApart) {
+  Timeline a = Constant(10, 1, 12, Side::Left, 0.5);
+  a.tracks[0].speech.push_back(testing::MakeChannel(26, Side::None, {{0, 0.6}, {1, 0.6}}, -1));
+  a.tracks[0].visemes.push_back({"sil", {{0, 1}, {0.22, 1}, {0.28, 0}, {0.72, 0}, {0.78, 1}, {1, 1}}});
+  a.tracks[0].visemes.push_back({"aa", {{0, 0}, {0.22, 0}, {0.28, 1}, {0.72, 1}, {0.78, 0}, {1, 0}}});
+  Timeline b = Constant(10, 1, 12, Side::Left, 0.3);
+  const double expression_rms = std::sqrt(11 * 0.04 / 17);
+  for (bool a_first : {true, false}) {
+    SCOPED_TRACE(a_first);
+    TimelineDiff d = a_first ? DiffTimelines(a, 0, b, 0) : DiffTimelines(b, 0, a, 0);
+    EXPECT_EQ(d.speech_from, a_first ? 'A' : 'B');
+    EXPECT_EQ(d.speaking_frames, 5);
+    EXPECT_EQ(d.speech.samples, 5);
+    EXPECT_EQ(d.speech.channels, 1);
+    EXPECT_NEAR(d.speech.rms, 0.6, 1e-12);
+    EXPECT_NEAR(d.speech.max_abs, 0.6, 1e-12);
+    EXPECT_EQ(d.expression.samples, 17);
+    EXPECT_EQ(d.expression.channels, 2);
+    EXPECT_NEAR(d.expression.rms, expression_rms, 1e-12);
+    EXPECT_NEAR(d.expression.max_abs, 0.2, 1e-12);
+    // The parts together are the whole.
+    EXPECT_NEAR(d.rms * d.rms * 22, 5 * 0.36 + 17 * expression_rms * expression_rms, 1e-12);
+  }
+  TimelineDiff d = DiffTimelines(a, 0, b, 0);
+  EXPECT_EQ(FormatDiffTable(d),
+            "11 frames at 10 fps\n"
+            "channel          rms       max  in\n"
+            "AU12_L      0.200000  0.200000  both\n"
+            "AU26        0.404520  0.600000  A only\n"
+            "speech      0.600000  0.600000  1 channel while A's speech owns the mouth (5 of 11 frames)\n"
+            "expression  0.160880  0.200000  2 channels, the rest of the time\n"
+            "overall     0.319090  0.600000  2 channels\n");
+  // Neither timeline speaks: all of the error is the expressions'.
+  d = DiffTimelines(b, 0, b, 0);
+  EXPECT_EQ(d.speech_from, 0);
+  EXPECT_EQ(d.speech.samples, 0);
+  EXPECT_EQ(d.expression.samples, 11);
+  EXPECT_EQ(FormatDiffTable(d),
+            "11 frames at 10 fps\n"
+            "channel          rms       max  in\n"
+            "AU12_L      0.000000  0.000000  both\n"
+            "speech             -         -  no speech in either timeline\n"
+            "expression  0.000000  0.000000  1 channel\n"
+            "overall     0.000000  0.000000  1 channel\n");
+  EXPECT_EQ(FormatDiffCsv(d),
+            "channel,rms,max_abs,in_a,in_b\nAU12_L,0.000000,0.000000,1,1\nspeech,,,1,1\n"
+            "expression,0.000000,0.000000,1,1\noverall,0.000000,0.000000,1,1\n");
 }
 
 TEST(Diff, LongerTimelineCountsAbsentTailAsZero) {

@@ -213,6 +213,16 @@ double SpeechActivity(const Track& track, double t) {
   return std::clamp(1 - EvaluateCurve(curve, t), 0.0, 1.0);
 }
 
+void SpeechActivityAtFrames(const Track& track, double fps, std::vector<double>& values) {
+  const VisemeCurve* sil = track.visemes.empty() ? nullptr : Silence(track);
+  if (!sil) {
+    std::fill(values.begin(), values.end(), track.visemes.empty() ? 0.0 : 1.0);
+    return;
+  }
+  EvaluateCurveAtFrames(sil->keys, fps, values);
+  for (double& v : values) v = std::clamp(1 - v, 0.0, 1.0);
+}
+
 double CombinedValue(const Track& track, int au, Side side, double t, Blend blend) {
   double e = ExpressionValue(track, au, side, t, blend);
   const Channel* speech = SpeechChannel(track, au);
@@ -229,14 +239,8 @@ const Timeline& CombineSpeech(const Timeline& timeline, Timeline& storage) {
   const double fps = timeline.fps;
   for (Track& track : storage.tracks) {
     if (track.speech.empty() && track.visemes.empty()) continue;
-    // The activity per frame, from the rest viseme's weight.
-    std::vector<double> activity(static_cast<size_t>(frames), track.visemes.empty() ? 0.0 : 1.0);
-    if (const VisemeCurve* sil = Silence(track)) {
-      Channel as_channel;
-      as_channel.curves.push_back(Curve{-1, sil->keys});
-      std::vector<double> rest = SampleChannel(timeline, as_channel);
-      for (size_t f = 0; f < activity.size(); ++f) activity[f] = std::clamp(1 - rest[f], 0.0, 1.0);
-    }
+    std::vector<double> activity(static_cast<size_t>(frames));
+    SpeechActivityAtFrames(track, fps, activity);
     std::vector<Channel> out;
     for (Channel& c : track.channels)
       if (!SpeechChannel(track, c.au)) out.push_back(std::move(c));

@@ -163,6 +163,9 @@ void SampleTimeline(Timeline& timeline);
 // How much the speech owns the mouth at t: 1 - the weight of the viseme "sil" (0 when the track
 // has no visemes), clamped to [0,1].
 double SpeechActivity(const Track& track, double t);
+// SpeechActivity at every frame time i / fps, i = 0 .. values.size() - 1, written into `values`
+// (the rest viseme's keys walked once).
+void SpeechActivityAtFrames(const Track& track, double fps, std::vector<double>& values);
 
 // The one combination rule of speech and expressions (docs/visemes.md, "Speech and expressions"):
 // an AU the speech drives (a channel of `track.speech`) is e * (1 - a) + s * a, with e the
