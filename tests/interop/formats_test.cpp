@@ -42,7 +42,7 @@ TEST(FormatsTable, OneRowPerFormatWithFiveCells) {
 
 TEST(FormatsData, ExportAndDiffChoicesComeFromTheRows) {
   EXPECT_EQ(FormatNames("export", "out"),
-            (std::vector<std::string>{"openface", "bml", "arkit", "livelink", "gltf", "glb"}));
+            (std::vector<std::string>{"openface", "bml", "smartbody", "arkit", "livelink", "gltf", "glb"}));
   EXPECT_EQ(FormatNames("diff", "in"), (std::vector<std::string>{"json", "openface", "livelink", "arkit"}));
   ASSERT_NE(FindFormat("export", "out", "bml"), nullptr);
   EXPECT_EQ(FindFormat("export", "out", "bml")->id, FormatId::BmlOut);

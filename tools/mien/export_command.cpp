@@ -3,6 +3,7 @@
 // glTF rig instead of the built-in face; `mien export --list-formats` prints every format mien
 // reads and writes (interop/include/mien/interop/formats.def).
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "mien/interop/arkit_mapping.h"
 #include "mien/interop/bml.h"
 #include "mien/interop/formats.h"
+#include "mien/interop/smartbody.h"
 #include "mien/interop/import.h"
 #include "mien/interop/livelink.h"
 #include "mien/interop/openface.h"
@@ -62,12 +64,13 @@ class ExportCommand : public Command {
         ->required()
         ->check(CLI::IsMember(interop::FormatNames("export", "out")));
     app.add_option("-o,--output", output_, "Where to write ('-' for standard output)")->required();
-    app.add_option("--track", track_, "Track: speaker name or 0-based index (default 0; bml: every track)");
+    app.add_option("--track", track_, "Track: speaker name or 0-based index (default 0; bml, smartbody: every track)");
     app.add_option("--fps", fps_, "livelink: frame rate of the timecodes")
         ->check(CLI::IsMember({30, 60}))
         ->capture_default_str();
     app.add_option("--mapping", mapping_,
-                   "arkit/livelink/--rig: AU -> ARKit mapping CSV (default: STDLIB/arkit_mapping.csv)");
+                   "arkit/livelink/--rig: AU -> ARKit mapping CSV (default: STDLIB/arkit_mapping.csv); smartbody: "
+                   "viseme names CSV (default: STDLIB/smartbody_visemes.csv)");
     app.add_option("--presence-threshold", threshold_, "openface: AUxx_c is 1 at values >= this")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
@@ -111,8 +114,11 @@ class ExportCommand : public Command {
       diagnostics.EmitForPath(DiagKind::TimelineMalformed, input_, error);
       return kExitInputError;
     }
-    // The face shows speech and expressions combined by the one rule (CombineSpeech, docs/visemes.md).
-    if (Timeline combined; &CombineSpeech(timeline, combined) == &combined) timeline = std::move(combined);
+    // The face shows speech and expressions combined by the one rule (CombineSpeech, docs/visemes.md);
+    // SmartBody's speech file carries the visemes themselves, for the realizer to combine.
+    const bool visemes_apart = format_ == "smartbody";
+    if (Timeline combined; !visemes_apart && &CombineSpeech(timeline, combined) == &combined)
+      timeline = std::move(combined);
     if (timeline.tracks.empty()) {
       diagnostics.EmitForPath(DiagKind::TimelineMalformed, input_, "the timeline has no tracks");
       return kExitInputError;
@@ -138,6 +144,7 @@ class ExportCommand : public Command {
         return Write(output_, interop::ExportOpenFaceCsv(timeline, track, options), diagnostics);
       }
       case interop::FormatId::BmlOut: return ExportBml(timeline, track, sources, diagnostics);
+      case interop::FormatId::SmartBodyOut: return ExportSmartBody(timeline, track, sources, diagnostics);
       case interop::FormatId::GltfOut:
       case interop::FormatId::GlbOut: return ExportGltf(timeline, track, sources, diagnostics);
       case interop::FormatId::ArkitOut:
@@ -163,16 +170,52 @@ class ExportCommand : public Command {
     return kExitUsage;
   }
 
-  // Every track when --track is not given: one block per track, in OUT or, for several tracks,
-  // in OUT-STEM.N.EXT files (a BML block is one XML document).
   int ExportBml(const Timeline& timeline, int track, SourceManager& sources, Diagnostics& diagnostics) {
     // The timeline keeps words without their punctuation, so the speech text has none here;
     // BmlOptions::spoken_words takes the script's words once the timeline carries them.
-    auto block = [&](int i) {
+    return ExportEachTrack(timeline, track, diagnostics, [&](int i) {
       interop::BmlOptions options;
       options.use_lexemes = !no_lexemes_;
       return interop::ExportBml(timeline, i, options);
-    };
+    });
+  }
+
+  // The utterance file SmartBody's audio-file voice reads beside the WAV that `mien compile` wrote
+  // (the timeline's name with .wav), one per track as for BML.
+  int ExportSmartBody(const Timeline& timeline, int track, SourceManager& sources, Diagnostics& diagnostics) {
+    const std::string file =
+        !mapping_.empty() ? mapping_ : ResolveStdlibDir(common_.stdlib_dir) + "/smartbody_visemes.csv";
+    std::optional<FileId> id = ReadInputFile(file, sources, diagnostics);
+    if (!id) return kExitInputError;
+    std::optional<interop::SmartBodyVisemeNames> names = interop::ParseSmartBodyVisemeNames(*id, diagnostics);
+    if (!names) return kExitInputError;
+    for (size_t i = 0; i < timeline.tracks.size(); ++i) {
+      if (!track_.empty() && static_cast<int>(i) != track) continue;
+      const Track& t = timeline.tracks[i];
+      if (t.visemes.empty())
+        diagnostics.EmitForPath(DiagKind::ExportChannelDropped, input_,
+                                fmt::format("track {} has no visemes (compiled with --no-visemes?): its file has the "
+                                            "word syncs and no <lips>",
+                                            i));
+      std::vector<std::string> unnamed = interop::UnnamedVisemes(t, *names);
+      if (!unnamed.empty()) {
+        std::string list;
+        for (const std::string& v : unnamed) list += (list.empty() ? "" : ", ") + v;
+        diagnostics.EmitForPath(DiagKind::ExportChannelDropped, file,
+                                fmt::format("no SmartBody name for {} of track {}'s visemes, which keep Mien's: {}",
+                                            unnamed.size(), i, list));
+      }
+    }
+    if (diagnostics.has_errors()) return kExitInputError;
+    const std::string audio = std::filesystem::path(input_).replace_extension(".wav").filename().string();
+    return ExportEachTrack(timeline, track, diagnostics,
+                           [&](int i) { return interop::ExportSmartBodySpeech(timeline, i, *names, audio); });
+  }
+
+  // Every track when --track is not given: one document per track, in OUT or, for several tracks,
+  // in OUT-STEM.N.EXT files (a BML block is one XML document).
+  int ExportEachTrack(const Timeline& timeline, int track, Diagnostics& diagnostics,
+                      const std::function<std::string(int)>& block) {
     if (!track_.empty() || timeline.tracks.size() == 1 || output_ == "-") {
       std::string text;
       if (track_.empty() && output_ == "-")
