@@ -61,6 +61,15 @@ class Outputs : public ::testing::Test {
         R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,3]}],"nodes":[{"name":"Armature","children":[1]},{"name":"Neck","translation":[0,1.5,0],"children":[2]},{"name":"Head","translation":[0,0.1,0]},{"name":"Face","mesh":0}],"meshes":[{"name":"Face","primitives":[{"attributes":{"POSITION":0},"targets":[{"POSITION":1},{"POSITION":2},{"POSITION":3},{"POSITION":4}]}],"weights":[0,0,0,0],"extras":{"targetNames":["jawOpen","mouthSmileLeft","MouthSmileRight","viseme_aa"]}}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.009999999776482582]},{"bufferView":2,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.019999999552965164]},{"bufferView":3,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.029999999329447746]},{"bufferView":4,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0.03999999910593033]}],"bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":36},{"buffer":0,"byteOffset":72,"byteLength":36},{"buffer":0,"byteOffset":108,"byteLength":36},{"buffer":0,"byteOffset":144,"byteLength":36}],"buffers":[{"byteLength":180,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAK1yM8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAK16M8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAACPwvU8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAK1yM9AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"}]})");
     WriteGrid(dir_ / "neutral.obj", 0.0);
     WriteGrid(dir_ / "au12.obj", 0.2);
+    // A stand-in for Node that "renders" what render_still.mjs and render_video.mjs would: it
+    // writes a marker to their -o, so that a still's and a video's output path are checked
+    // without a Chromium per run (tests/preview draws the real ones).
+    Spit(dir_ / "fake_node",
+         "#!/bin/sh\nwhile [ $# -gt 0 ]; do\n  if [ \"$1\" = -o ]; then printf 'MIEN-FAKE-RENDER of the page\\n' > "
+         "\"$2\"; fi\n"
+         "  shift\ndone\n");
+    fs::permissions(dir_ / "fake_node", fs::perms::owner_all);
+    fs::create_directories(dir_ / "node_dir" / "node_modules" / "playwright-core");
   }
 
   // A 12 x 12 grid whose middle bulges by `bump`: a neutral face and an AU target for `fit`.
@@ -85,6 +94,9 @@ class Outputs : public ::testing::Test {
   Outcome Mien(const std::string& args, const std::string& prefix = "") {
     return test::RunInDir(dir_, prefix + " " + ShellQuote(MIEN_LIMITS_MIEN_BIN) + " " + args + " --color never");
   }
+
+  // The options that make `mien preview` render through the stand-in Node of SetUp.
+  static constexpr const char* kFakeRenderer = " --node ./fake_node --chromium /bin/true --node-modules node_dir";
 
   // The cases this build can run: every output option of every command.
   std::vector<OutputCase> Cases() const {
@@ -119,11 +131,17 @@ class Outputs : public ::testing::Test {
          "AU12"},
         {"validate --json", "validate --model m.json --neutral neutral.obj --target 12=au12.obj --json {OUT}",
          "runtime", "AU12"},
-        // The page and its bundle (the PNGs of --still, dict show --still and dict sheet need a
-        // headless Chromium per run and are checked by the input clashes below instead).
+        // The page and its bundle.
         {"preview -o", "preview s.mien -o {OUT} --no-wav --stdlib " + stdlib, "runtime", "<!DOCTYPE html>"},
         {"preview --bundle", "preview s.mien -o p.html --bundle {OUT} --no-wav --stdlib " + stdlib, "runtime",
          "\"mien-preview-bundle\""},
+        // A still and a video, drawn by the stand-in renderer: every PNG (--stills, --contact-sheet,
+        // dict show --still, dict sheet) leaves through the same RunRender as the still.
+        {"preview --still", "preview s.mien --still 0.5 -o {OUT} --no-wav --stdlib " + stdlib + kFakeRenderer,
+         "runtime", "MIEN-FAKE-RENDER"},
+        {"preview --video",
+         "preview s.mien --video {OUT} --no-wav --ffmpeg /bin/true --stdlib " + stdlib + kFakeRenderer, "runtime",
+         "MIEN-FAKE-RENDER"},
     };
     std::vector<OutputCase> cases;
     for (const OutputCase& c : all) {
