@@ -45,7 +45,8 @@ std::vector<LipsSegment> LipsSegments(const Timeline& timeline, int track_index)
   const int frames = timeline.frame_count();
   // Each viseme's weight at every frame, its keys walked once.
   std::vector<std::vector<double>> weights(track.visemes.size(), std::vector<double>(static_cast<size_t>(frames)));
-  for (size_t v = 0; v < track.visemes.size(); ++v) EvaluateCurveAtFrames(track.visemes[v].keys, timeline.fps, weights[v]);
+  for (size_t v = 0; v < track.visemes.size(); ++v)
+    EvaluateCurveAtFrames(track.visemes[v].keys, timeline.fps, weights[v]);
   size_t current = track.visemes.size();
   for (int f = 0; f < frames; ++f) {
     size_t best = 0;

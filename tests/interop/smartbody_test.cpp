@@ -32,7 +32,7 @@ TEST(SmartBody, LipsAreTheHeaviestVisemePerFrameMergedIntoContiguousStretches) {
     EXPECT_NEAR(lips[i].start, starts[i], 1e-12);
     EXPECT_NEAR(lips[i].end, ends[i], 1e-12);
   }
-  EXPECT_EQ(lips[1].articulation, 1);           // the closure's full weight at 0.3 and 0.4 s
+  EXPECT_EQ(lips[1].articulation, 1);             // the closure's full weight at 0.3 and 0.4 s
   EXPECT_NEAR(lips[2].articulation, 0.9, 1e-12);  // aa's largest weight, at 0.7 s
   // Without visemes there are no lips.
   Timeline quiet = Spoken();
