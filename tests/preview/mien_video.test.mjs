@@ -2,7 +2,7 @@
 // ffmpeg (its frame count, rate, size and codecs, the speech's length) and played by Chromium, the
 // program a user opens it in; each decoded frame is the page's still at its time, within what the
 // VP9 encoding changes, and the smile's apex shows in the mouth and not on the forehead.
-// Also render_video.mjs's byte limit. Four Chromium starts (about 60 s on the loaded 2-core machine).
+// Also render_video.mjs's byte limit. Five Chromium starts (about 27 s on the 2-core machine).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -18,7 +18,7 @@ const haveFfmpeg = spawnSync(FFMPEG, ['-version']).status === 0 && spawnSync('ff
 // Skipped locally without ffmpeg (Debian package ffmpeg, which tools/deps.sh installs).
 const opts = mienTestOptions.skip || haveFfmpeg ? mienTestOptions : { skip: `${FFMPEG} or ffprobe not found (apt-get install ffmpeg)` };
 const SCRIPT = 'Hello there, [smile] my good friend.\n';
-const FPS = 10, SIZE = 256;
+const FPS = 5, SIZE = 192;
 let dir, video, bundle, speech, frames;
 
 const probe = (file) => JSON.parse(execFileSync('ffprobe', ['-v', 'error', '-count_frames', '-show_streams', '-show_format', '-of', 'json', file], { encoding: 'utf8' }));
@@ -77,8 +77,9 @@ test("each frame is the page's still at its time; the smile shows in the mouth, 
   };
   const s0 = still(0, 'first.png'), sk = still(k / FPS, 'apex.png');
   // VP9 at quality 20 in limited-range 4:2:0: each channel is quantised again and the chroma
-  // halved, so the largest channel of a pixel is off by about two levels (measured: mean 2.3-2.5,
-  // 1.6-2.2 % of pixels over 8, at edges), a tenth of the smile's change of the mouth (27).
+  // halved, so the largest channel of a pixel is off by about two levels (measured at 256 and 192
+  // pixels: mean 2.3-2.7, 1.6-2.9 % of pixels over 8, at edges), a tenth of the smile's change of
+  // the mouth (26-27).
   const whole = [0, 0, SIZE, SIZE];
   for (const [f, s] of [[0, s0], [k, sk]]) {
     const d = diffStats(decoded[f], s, whole);
@@ -133,7 +134,7 @@ test('Chromium plays the video to its end, at its size and length, and shows the
     const d = diffStats(decodeAll(video)[k], shown, [0, 0, SIZE, SIZE]);
     console.log(`Chromium's frame ${k} against ffmpeg's: mean ${d.mean.toFixed(2)}, max ${d.max}`);
     // The same VP9 stream through two decoders and two YUV-to-RGB conversions, both reading the
-    // stream's BT.709 tags (measured mean 1.5; untagged, Chromium's guess gave 3.7).
+    // stream's BT.709 tags (measured mean 1.5-1.6; untagged, Chromium's guess gave 3.7).
     assert.ok(d.mean < 2.5, `Chromium shows another picture at frame ${k}: mean ${d.mean}`);
     assert.deepEqual(log.consoleErrors.concat(log.pageErrors), []);
   } finally {
@@ -146,8 +147,8 @@ test('render_video.mjs refuses a video past its byte limit, exit 3, and leaves n
   execFileSync(MIEN, ['preview', join(dir, 'hi.mien'), '--three', THREE_DIR, '--speech', 'text', '-o', page]);
   const out = join(dir, 'small.webm');
   const r = spawnSync('node', [new URL('../../tools/preview/render_video.mjs', import.meta.url).pathname, page, '-o', out,
-    '--fps', '10', '--frames', '12', '--hash', `still=1&size=${SIZE}x${SIZE}`, '--ffmpeg', FFMPEG, '--max-bytes', '4000'], { encoding: 'utf8' });
+    '--fps', '5', '--frames', '4', '--hash', `still=1&size=${SIZE}x${SIZE}`, '--ffmpeg', FFMPEG, '--max-bytes', '2000'], { encoding: 'utf8' });
   assert.equal(r.status, 3, r.stderr);
-  assert.equal(r.stderr, 'render_video.mjs: the video would be larger than the limit of 4000 bytes\n');
+  assert.equal(r.stderr, 'render_video.mjs: the video would be larger than the limit of 2000 bytes\n');
   assert.ok(!existsSync(out), 'the cut video was left behind');
 });

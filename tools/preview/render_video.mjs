@@ -99,13 +99,14 @@ export async function renderVideo({ page: pagePath, out, fps, frames, wav = null
   try {
     while (next < frames) {
       const log = { consoleErrors: [], requests: [], badRequests: [], pageErrors: [] };
-      const browser = await launchPage({ width, height, chromium, timeoutMs, log }).catch((e) => { throw asStall(e, pagePath); });
+      let browser = null;
       try {
+        // A launch that stalls is retried like a frame that does.
+        browser = await launchPage({ width, height, chromium, timeoutMs, log });
         const frameHash = (i) => `${hash}&t=${(i / fps).toFixed(6)}`;
-        let label = `${pagePath}#${frameHash(next)}`;
         await browser.page.goto(`${base}#${frameHash(next)}`, { waitUntil: 'domcontentloaded', timeout: timeoutMs });
         for (; next < frames; next++) {
-          label = `${pagePath}#${frameHash(next)}`;
+          const label = `${pagePath}#${frameHash(next)}`;
           // The page's hashchange handler resets its ready title until that view is drawn; the
           // event is queued, so wait for it (a listener added later runs after the page's).
           if (browser.page.url() !== `${base}#${frameHash(next)}`) {
@@ -129,7 +130,7 @@ export async function renderVideo({ page: pagePath, out, fps, frames, wav = null
         }
         stalls.push(err.message);
       } finally {
-        await browser.close();
+        if (browser) await browser.close();
       }
     }
     await encoder.finish();
