@@ -106,6 +106,11 @@ int Run(const std::vector<std::string>& argv, const std::vector<std::pair<std::s
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
+// The view part of every render's hash: "camera=front" and, when given, "&size=WxH".
+std::string ViewParams(const PreviewOptions& options) {
+  return "camera=" + options.camera + (options.size.empty() ? "" : "&size=" + options.size);
+}
+
 std::string UrlEncode(const std::string& text) {
   std::string out;
   for (unsigned char c : text) {
@@ -242,9 +247,7 @@ bool MakePreviewPage(const Timeline& timeline, const PreviewOptions& options, co
 }
 
 std::string StillHash(double t, const PreviewOptions& options) {
-  std::string hash = fmt::format("still=1&t={:.6f}&camera={}", t, options.camera);
-  if (!options.size.empty()) hash += "&size=" + options.size;
-  return hash;
+  return fmt::format("still=1&t={:.6f}&{}", t, ViewParams(options));
 }
 
 std::string SheetHash(const std::vector<SheetCell>& cells, const PreviewOptions& options) {
@@ -254,9 +257,7 @@ std::string SheetHash(const std::vector<SheetCell>& cells, const PreviewOptions&
     labels += (labels.empty() ? "" : ",") + UrlEncode(cell.label);
     tracks += (tracks.empty() ? "" : ",") + std::to_string(cell.track);
   }
-  std::string hash = fmt::format("sheet={}&labels={}&tracks={}&camera={}", times, labels, tracks, options.camera);
-  if (!options.size.empty()) hash += "&size=" + options.size;
-  return hash;
+  return fmt::format("sheet={}&labels={}&tracks={}&{}", times, labels, tracks, ViewParams(options));
 }
 
 std::vector<SheetCell> ApexCells(const Timeline& timeline) {
@@ -408,11 +409,7 @@ bool RenderPageStill(const std::string& page, const std::string& hash, const Pre
                    size_t{256} << 20, output, diagnostics);
 }
 
-std::string VideoHash(const PreviewOptions& options) {
-  std::string hash = fmt::format("still=1&camera={}", options.camera);
-  if (!options.size.empty()) hash += "&size=" + options.size;
-  return hash;
-}
+std::string VideoHash(const PreviewOptions& options) { return "still=1&" + ViewParams(options); }
 
 size_t VideoFrameCount(double duration, double fps) {
   const double frames = std::floor(duration * fps + 1e-9) + 1;
